@@ -1,0 +1,1 @@
+//! Safe wrappers of SUNDIALS IDA and CVODE.

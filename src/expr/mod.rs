@@ -1,0 +1,6 @@
+//! Symbolic expressions: a hash-consed arena ([`arena`]), the model-text parser ([`parse`]),
+//! printing back to text ([`display`]) and symbolic differentiation ([`diff`]).
+
+pub mod arena;
+
+pub use arena::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};

@@ -1,0 +1,10 @@
+//! Fairway: an equation-based DAE modelling engine.
+//!
+//! Pipeline (each module depends only on the ones before it):
+//! `expr` → `units` → `model` (fed by `format`) → `flatten` → `structure` → `reduce` → `eval` →
+//! `sim` → `cli`. Only `eval` and `sim` talk to the `fairway-solver` crate, the one place with
+//! `unsafe`. See `docs/architecture.md`.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod expr;

@@ -1,0 +1,6 @@
+//! The `fairway` command-line tool.
+#![forbid(unsafe_code)]
+
+fn main() {
+    println!("fairway");
+}
