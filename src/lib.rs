@@ -7,4 +7,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod eval;
 pub mod expr;
+pub mod structure;
+pub mod units;

@@ -2,5 +2,8 @@
 //! printing back to text ([`display`]) and symbolic differentiation ([`diff`]).
 
 pub mod arena;
+pub mod diff;
+pub mod display;
+pub mod parse;
 
 pub use arena::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
