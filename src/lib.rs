@@ -9,5 +9,7 @@
 
 pub mod eval;
 pub mod expr;
+pub mod format;
+pub mod model;
 pub mod structure;
 pub mod units;

@@ -1,0 +1,162 @@
+//! The serde schema of a model file (TOML). Every table denies unknown keys, so a typo is an
+//! error that points at the key. Keys and values are `Spanned` so errors found later (an unknown
+//! name in an equation, a unit typo) can still name the line. `docs/model-format.md` documents
+//! every key.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// Map from a spanned name to a spanned table.
+pub type Named<T> = BTreeMap<Spanned<String>, Spanned<T>>;
+
+/// A whole model file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileSchema {
+    /// Other model files whose definitions this one uses (paths relative to this file).
+    #[serde(default)]
+    pub uses: Vec<Spanned<String>>,
+    /// The component type that `fairway simulate` instantiates.
+    pub model: Option<Spanned<String>>,
+    /// Default simulation settings.
+    pub simulation: Option<Spanned<SimulationSchema>>,
+    /// Connector types.
+    #[serde(default)]
+    pub connector: Named<ConnectorSchema>,
+    /// Component types.
+    #[serde(default)]
+    pub component: Named<ComponentSchema>,
+}
+
+/// `[simulation]`: defaults that the command line can override.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSchema {
+    /// Start time.
+    pub t_start: Option<Spanned<toml::Value>>,
+    /// Stop time.
+    pub t_end: Option<Spanned<toml::Value>>,
+    /// Relative tolerance.
+    pub rtol: Option<Spanned<f64>>,
+    /// Absolute tolerance.
+    pub atol: Option<Spanned<f64>>,
+    /// `auto`, `ida`, `cvode-bdf` or `cvode-adams`.
+    pub solver: Option<Spanned<String>>,
+    /// Spacing of recorded output times.
+    pub output_interval: Option<Spanned<toml::Value>>,
+    /// Explicit output times (overrides `output_interval`).
+    pub output_times: Option<Vec<Spanned<toml::Value>>>,
+    /// Largest integrator step.
+    pub max_step: Option<Spanned<toml::Value>>,
+    /// Whether equations explicit in one unknown are solved and substituted (default true).
+    pub solve_explicit: Option<bool>,
+}
+
+/// `[connector.NAME]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectorSchema {
+    /// What it models.
+    #[serde(default)]
+    pub description: String,
+    /// Potential variables.
+    #[serde(default)]
+    pub potential: Named<VariableSchema>,
+    /// Flow variables.
+    #[serde(default)]
+    pub flow: Named<VariableSchema>,
+}
+
+/// A variable declaration.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariableSchema {
+    /// Unit text (`"m/s"`, `"1"` for dimensionless).
+    pub unit: Spanned<String>,
+    /// Start value.
+    pub start: Option<Spanned<toml::Value>>,
+    /// Whether the start value is fixed.
+    pub fixed: Option<bool>,
+    /// What it means.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// A parameter declaration.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterSchema {
+    /// Unit text.
+    pub unit: Spanned<String>,
+    /// Default value: a number (SI), a quantity (`"10 deg"`) or an expression of parameters.
+    pub value: Option<Spanned<toml::Value>>,
+    /// What it means.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// `[component.NAME]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComponentSchema {
+    /// What it models.
+    #[serde(default)]
+    pub description: String,
+    /// Component types whose declarations are included.
+    #[serde(default)]
+    pub extends: Vec<Spanned<String>>,
+    /// Parameters.
+    #[serde(default)]
+    pub parameters: Named<ParameterSchema>,
+    /// Variables.
+    #[serde(default)]
+    pub variables: Named<VariableSchema>,
+    /// Connectors: name → connector type.
+    #[serde(default)]
+    pub connectors: BTreeMap<Spanned<String>, Spanned<String>>,
+    /// Sub-components.
+    #[serde(default)]
+    pub components: Named<SubComponentSchema>,
+    /// Equations `lhs = rhs`.
+    #[serde(default)]
+    pub equations: Vec<Spanned<String>>,
+    /// Connection sets, each a list of connector names.
+    #[serde(default)]
+    pub connections: Vec<Spanned<Vec<Spanned<String>>>>,
+    /// Events.
+    #[serde(default)]
+    pub events: Vec<Spanned<EventSchema>>,
+}
+
+/// A sub-component instance.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SubComponentSchema {
+    /// Component type.
+    #[serde(rename = "type")]
+    pub type_name: Spanned<String>,
+    /// Parameter values (dotted names reach deeper sub-components).
+    #[serde(default)]
+    pub parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    /// Start values.
+    #[serde(default)]
+    pub start: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+}
+
+/// `[[component.NAME.events]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSchema {
+    /// Name used in reports.
+    pub name: Option<String>,
+    /// A comparison; the event fires when it becomes true.
+    pub when: Spanned<String>,
+    /// Variables to re-initialise: name → expression (of pre-event values).
+    #[serde(default)]
+    pub reinit: BTreeMap<Spanned<String>, Spanned<String>>,
+    /// Whether the simulation stops at the event.
+    #[serde(default)]
+    pub stop: bool,
+}

@@ -1,0 +1,11 @@
+//! The component model: connector and component definitions ([`defs`]) with their source
+//! positions ([`source`]). Model files (`format`) and Rust code both produce these.
+
+pub mod defs;
+pub mod source;
+
+pub use defs::{
+    ComponentDef, Connection, ConnectorDef, ConnectorUse, EventDef, Library, Modification,
+    ParamDecl, SubComponent, Text, Value, VarDecl,
+};
+pub use source::{Located, Location, SourceFile};
