@@ -750,7 +750,13 @@ mod tests {
         let e = a.mul(x, p);
         let two = a.constant(2.0);
         let r = a.substitute(e, &mut |s| (s == Symbol::Var(0)).then_some(two));
-        let v = a.eval(r, &mut |s| if s == Symbol::Param(0) { 4.0 } else { f64::NAN });
+        let v = a.eval(r, &mut |s| {
+            if s == Symbol::Param(0) {
+                4.0
+            } else {
+                f64::NAN
+            }
+        });
         assert_eq!(v, 8.0);
         assert_eq!(a.symbols(r), vec![Symbol::Param(0)]);
     }

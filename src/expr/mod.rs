@@ -1,5 +1,6 @@
 //! Symbolic expressions: a hash-consed arena ([`arena`]), the model-text parser ([`parse`]),
-//! printing back to text ([`display`]) and symbolic differentiation ([`diff`]).
+//! printing back to text ([`display`]), symbolic differentiation ([`diff`]) and solving an
+//! equation that is linear in one symbol ([`solve`]).
 
 pub mod arena;
 pub mod diff;
@@ -7,3 +8,4 @@ pub mod display;
 pub mod parse;
 
 pub use arena::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
+pub use diff::{derivative, partials, time_derivative, DiffError};
