@@ -1,0 +1,201 @@
+//! Errors found while flattening: each names the file and line, and the model's own names.
+
+use thiserror::Error;
+
+use crate::model::Location;
+
+/// A model could not be flattened.
+#[derive(Debug, Error)]
+pub enum FlattenError {
+    /// A component or connector type that is not defined.
+    #[error("{loc}: unknown {kind} type `{name}`{}", hint(.suggestion))]
+    UnknownType {
+        /// Where it is named.
+        loc: Location,
+        /// `component` or `connector`.
+        kind: &'static str,
+        /// The name.
+        name: String,
+        /// The closest defined name.
+        suggestion: Option<String>,
+    },
+    /// A component type that extends itself.
+    #[error("{loc}: `extends` cycle through component type `{name}`")]
+    ExtendsCycle {
+        /// Where.
+        loc: Location,
+        /// The type.
+        name: String,
+    },
+    /// Two declarations with one name in one component.
+    #[error(
+        "{loc}: `{name}` is declared twice in component type `{component}` (first at {previous})"
+    )]
+    DuplicateName {
+        /// The second declaration.
+        loc: Location,
+        /// The name.
+        name: String,
+        /// The component type.
+        component: String,
+        /// The first declaration.
+        previous: Location,
+    },
+    /// A name in an equation, value or connection that does not exist.
+    #[error("{loc}: unknown name `{name}` in {context}{}", hint(.suggestion))]
+    UnknownName {
+        /// Where the name is written.
+        loc: Location,
+        /// The name.
+        name: String,
+        /// What was being read (`equation "v = R*i" of R1 (Resistor)`).
+        context: String,
+        /// The closest known name.
+        suggestion: Option<String>,
+    },
+    /// Expression text that does not parse.
+    #[error("{loc}: {message} in {context}")]
+    Syntax {
+        /// Where.
+        loc: Location,
+        /// The parser's message.
+        message: String,
+        /// What was being read.
+        context: String,
+    },
+    /// A unit that cannot be read, or a value whose unit does not fit its declaration.
+    #[error("{loc}: {message}")]
+    Unit {
+        /// Where.
+        loc: Location,
+        /// What is wrong (names the unit and the quantity).
+        message: String,
+    },
+    /// An equation whose two sides (or two terms) have different dimensions.
+    #[error("{loc}: dimension mismatch in {context}: {left} vs {right} (in `{term}`)")]
+    Dimension {
+        /// Where the equation is.
+        loc: Location,
+        /// The equation.
+        context: String,
+        /// One dimension.
+        left: String,
+        /// The other.
+        right: String,
+        /// The subexpression where they meet.
+        term: String,
+    },
+    /// A parameter without a value.
+    #[error("{loc}: parameter `{name}` has no value: give it one in its declaration or where the component is used")]
+    MissingValue {
+        /// Where it is declared.
+        loc: Location,
+        /// Its flat name.
+        name: String,
+    },
+    /// Parameters whose values depend on each other.
+    #[error("{loc}: parameter values depend on each other: {}", .names.join(" -> "))]
+    ParameterCycle {
+        /// Where the first is declared.
+        loc: Location,
+        /// The cycle.
+        names: Vec<String>,
+    },
+    /// A parameter or start value that refers to a variable.
+    #[error("{loc}: `{name}` is a variable; {context} may only use parameters")]
+    NotAParameter {
+        /// Where.
+        loc: Location,
+        /// The variable.
+        name: String,
+        /// What was being read.
+        context: String,
+    },
+    /// A modification of something the sub-component does not have.
+    #[error("{loc}: `{name}` is not a {what} of `{instance}` ({type_name}){}", hint(.suggestion))]
+    BadModification {
+        /// Where.
+        loc: Location,
+        /// The modified name.
+        name: String,
+        /// `parameter` or `variable`.
+        what: &'static str,
+        /// The instance.
+        instance: String,
+        /// Its type.
+        type_name: String,
+        /// The closest name it has.
+        suggestion: Option<String>,
+    },
+    /// A connection end that is not a connector, or connectors of different types.
+    #[error("{loc}: {message}")]
+    Connection {
+        /// Where.
+        loc: Location,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `reinit` of something that is not a variable.
+    #[error("{loc}: reinit target `{name}` is not a variable of {instance}")]
+    BadReinit {
+        /// Where.
+        loc: Location,
+        /// The name.
+        name: String,
+        /// The instance.
+        instance: String,
+    },
+    /// The model names no component to simulate.
+    #[error("no model to simulate: add `model = \"Name\"` to the file or pass --model (defined: {})", .available.join(", "))]
+    NoRoot {
+        /// The component types that are defined.
+        available: Vec<String>,
+    },
+}
+
+fn hint(s: &Option<String>) -> String {
+    s.as_ref()
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
+}
+
+/// The candidate closest to `name` by edit distance, if it is close enough to be a likely typo.
+pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    let limit = (name.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min()
+        .map(|(_, c)| c.to_string())
+}
+
+/// Levenshtein distance (insert, delete, substitute, each cost 1).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_find_typos_only() {
+        assert_eq!(
+            suggest("Resitor", ["Resistor", "Capacitor"]),
+            Some("Resistor".into())
+        );
+        assert_eq!(suggest("x", ["Resistor"]), None);
+    }
+}
