@@ -1,0 +1,232 @@
+//! The machinery shared by [`CompiledDae`](super::CompiledDae) and
+//! [`CompiledOde`](super::CompiledOde): five tapes, the Jacobian epilogue, and the workspace.
+//!
+//! Build order: Jacobian plan (needs the arena mutably) → event conditions over everything
+//! evaluated with held modes (main function, outputs, partials) → crossing functions
+//! `lhs - rhs` → compile the tapes.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::expr::{CmpOp, ExprArena, ExprId};
+
+use super::compile::{compile, Ifs};
+use super::events::Conditions;
+use super::jacobian::JacobianPlan;
+use super::spec::{EvalError, Point, TapeStats};
+use super::tape::{Slot, Tape};
+
+/// Gives every compiled system a distinct id so a workspace made for another one is caught.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// Scratch for evaluating one compiled system: one register file per tape, sized once.
+///
+/// Make it with `workspace()` on the system it belongs to; using it with another system panics.
+/// A workspace is cheap to clone, so each thread of a parallel optimizer can own one.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    owner: u64,
+    main: Vec<f64>,
+    jac: Vec<f64>,
+    roots: Vec<f64>,
+    outputs: Vec<f64>,
+    conds: Vec<f64>,
+    /// Jacobian values in pattern order, for the dense fill.
+    values: Vec<f64>,
+}
+
+/// Everything compiled from one spec.
+#[derive(Clone, Debug)]
+pub(crate) struct System {
+    id: u64,
+    pub n_y: usize,
+    pub n_p: usize,
+    main: Tape,
+    jac: Tape,
+    pattern: Vec<(u32, u32)>,
+    /// Slot of `∂F/∂y` per pattern entry.
+    jac_y: Vec<Slot>,
+    /// Slot of `∂F/∂yp` per pattern entry (empty for an ODE).
+    jac_yp: Vec<Slot>,
+    roots: Tape,
+    pub n_user_roots: usize,
+    outputs: Tape,
+    /// Results are `lhs_0, rhs_0, lhs_1, rhs_1, ...`.
+    conds: Tape,
+    cond_ops: Vec<CmpOp>,
+}
+
+impl System {
+    /// Compiles an already validated system. `with_der` says whether `∂/∂Der` is part of the
+    /// Jacobian (DAE) or not (ODE).
+    pub fn build(
+        arena: &mut ExprArena,
+        n_y: usize,
+        n_p: usize,
+        main: &[ExprId],
+        user_roots: &[ExprId],
+        outputs: &[ExprId],
+        with_der: bool,
+    ) -> Result<Self, EvalError> {
+        let plan = JacobianPlan::new(arena, main);
+        let mut jac_roots = vec![plan.zero];
+        jac_roots.extend_from_slice(&plan.dy);
+        if with_der {
+            jac_roots.extend_from_slice(&plan.dyp);
+        }
+        let held: Vec<ExprId> = main
+            .iter()
+            .chain(outputs)
+            .chain(&jac_roots)
+            .copied()
+            .collect();
+        let conditions = Conditions::collect(arena, &held);
+
+        let mut all_roots = user_roots.to_vec();
+        let mut sides = Vec::with_capacity(2 * conditions.len());
+        for c in &conditions.list {
+            all_roots.push(arena.sub(c.lhs, c.rhs));
+            sides.push(c.lhs);
+            sides.push(c.rhs);
+        }
+
+        let main_tape = compile(arena, main, Ifs::Held(&conditions))?;
+        let jac = compile(arena, &jac_roots, Ifs::Held(&conditions))?;
+        let nnz = plan.pattern.len();
+        let jac_y = jac.results[1..1 + nnz].to_vec();
+        let jac_yp = if with_der {
+            jac.results[1 + nnz..].to_vec()
+        } else {
+            Vec::new()
+        };
+        Ok(Self {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            n_y,
+            n_p,
+            main: main_tape,
+            jac,
+            pattern: plan.pattern,
+            jac_y,
+            jac_yp,
+            roots: compile(arena, &all_roots, Ifs::Direct)?,
+            n_user_roots: user_roots.len(),
+            outputs: compile(arena, outputs, Ifs::Held(&conditions))?,
+            conds: compile(arena, &sides, Ifs::Direct)?,
+            cond_ops: conditions.list.iter().map(|c| c.cmp).collect(),
+        })
+    }
+
+    pub fn n_roots(&self) -> usize {
+        self.roots.results.len()
+    }
+
+    pub fn n_crossings(&self) -> usize {
+        self.cond_ops.len()
+    }
+
+    pub fn n_outputs(&self) -> usize {
+        self.outputs.results.len()
+    }
+
+    pub fn pattern(&self) -> &[(u32, u32)] {
+        &self.pattern
+    }
+
+    pub fn workspace(&self) -> Workspace {
+        Workspace {
+            owner: self.id,
+            main: self.main.new_regs(),
+            jac: self.jac.new_regs(),
+            roots: self.roots.new_regs(),
+            outputs: self.outputs.new_regs(),
+            conds: self.conds.new_regs(),
+            values: vec![0.0; self.pattern.len()],
+        }
+    }
+
+    fn check(&self, ws: &Workspace) {
+        assert_eq!(
+            ws.owner, self.id,
+            "workspace belongs to a different compiled system"
+        );
+    }
+
+    /// Runs `tape` on `regs` at `at` and stores its results in `out`.
+    fn eval(tape: &Tape, regs: &mut [f64], at: &Point, out: &mut [f64]) {
+        tape.load(regs, at);
+        tape.run(regs, at.modes);
+        tape.store(regs, out);
+    }
+
+    pub fn main(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.check(ws);
+        Self::eval(&self.main, &mut ws.main, at, out);
+    }
+
+    pub fn roots(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.check(ws);
+        Self::eval(&self.roots, &mut ws.roots, at, out);
+    }
+
+    pub fn outputs(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.check(ws);
+        Self::eval(&self.outputs, &mut ws.outputs, at, out);
+    }
+
+    pub fn conditions(&self, ws: &mut Workspace, at: &Point, out: &mut [bool]) {
+        self.check(ws);
+        assert_eq!(out.len(), self.cond_ops.len(), "conditions buffer length");
+        let regs = &mut ws.conds;
+        self.conds.load(regs, at);
+        self.conds.run(regs, at.modes);
+        let sides = &self.conds.results;
+        for (k, (o, op)) in out.iter_mut().zip(&self.cond_ops).enumerate() {
+            let (l, r) = (regs[sides[2 * k] as usize], regs[sides[2 * k + 1] as usize]);
+            *o = op.apply(l, r);
+        }
+    }
+
+    /// Values aligned with the pattern: `∂F/∂y + cj·∂F/∂yp` (or `∂f/∂y` for an ODE).
+    pub fn jacobian(&self, ws: &mut Workspace, at: &Point, cj: f64, values: &mut [f64]) {
+        self.check(ws);
+        assert_eq!(values.len(), self.pattern.len(), "jacobian buffer length");
+        let regs = &mut ws.jac;
+        self.jac.load(regs, at);
+        self.jac.run(regs, at.modes);
+        if self.jac_yp.is_empty() {
+            for (v, &a) in values.iter_mut().zip(&self.jac_y) {
+                *v = regs[a as usize];
+            }
+        } else {
+            for ((v, &a), &b) in values.iter_mut().zip(&self.jac_y).zip(&self.jac_yp) {
+                *v = regs[a as usize] + cj * regs[b as usize];
+            }
+        }
+    }
+
+    /// Dense column-major `n_y × n_y` fill.
+    pub fn jacobian_dense(&self, ws: &mut Workspace, at: &Point, cj: f64, out: &mut [f64]) {
+        assert_eq!(
+            out.len(),
+            self.n_y * self.n_y,
+            "dense jacobian buffer length"
+        );
+        let mut values = std::mem::take(&mut ws.values);
+        self.jacobian(ws, at, cj, &mut values);
+        out.fill(0.0);
+        for (&(r, c), &v) in self.pattern.iter().zip(&values) {
+            out[c as usize * self.n_y + r as usize] = v;
+        }
+        ws.values = values;
+    }
+
+    pub fn stats(&self) -> TapeStats {
+        TapeStats {
+            residual: self.main.size(),
+            jacobian: self.jac.size(),
+            roots: self.roots.size(),
+            outputs: self.outputs.size(),
+            conditions: self.conds.size(),
+            jacobian_nonzeros: self.pattern.len(),
+        }
+    }
+}

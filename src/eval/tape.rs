@@ -1,0 +1,218 @@
+//! The instruction set and its interpreter.
+//!
+//! A [`Tape`] runs in three stages over one flat register file (`&mut [f64]`), laid out as
+//! `[constants | inputs | temporaries]`:
+//!
+//! 1. constants were copied into their slots once, when the workspace was made;
+//! 2. the prologue ([`Tape::load`]) copies the inputs the tape actually uses from a [`Point`];
+//! 3. the body ([`Tape::run`]) executes instructions in order; instruction `k` writes temporary
+//!    slot `first_temp + k`, so an instruction stores only its operands (12 bytes + tag);
+//! 4. the caller reads results from [`Tape::results`] slots.
+//!
+//! Nothing here allocates. Operand indices are checked against the register file when the tape
+//! is built, so the indexing in the loop never fails; its bounds checks remain (the crate forbids
+//! `unsafe`) but are well predicted.
+
+use crate::expr::UnaryOp;
+
+use super::spec::{Point, TapeSize};
+
+/// Index of a register.
+pub(crate) type Slot = u32;
+
+/// One instruction; the destination is implicit (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Instr {
+    /// `a + b`
+    Add(Slot, Slot),
+    /// `a - b`
+    Sub(Slot, Slot),
+    /// `a * b`
+    Mul(Slot, Slot),
+    /// `a / b`
+    Div(Slot, Slot),
+    /// `a * b + c` (two roundings, exactly like the unfused pair)
+    MulAdd(Slot, Slot, Slot),
+    /// `a * b - c`
+    MulSub(Slot, Slot, Slot),
+    /// `c - a * b`
+    NegMulAdd(Slot, Slot, Slot),
+    /// `-a`
+    Neg(Slot),
+    /// `a * a`
+    Square(Slot),
+    /// `a^n` for a small integer `n`
+    PowI(Slot, i32),
+    /// `a^b` in general (same rules as [`crate::expr::arena::pow`])
+    Pow(Slot, Slot),
+    /// `sin a`
+    Sin(Slot),
+    /// `cos a`
+    Cos(Slot),
+    /// `sqrt a`
+    Sqrt(Slot),
+    /// `exp a`
+    Exp(Slot),
+    /// `|a|`
+    Abs(Slot),
+    /// any other function of one argument
+    Call(UnaryOp, Slot),
+    /// `atan2(a, b)`
+    Atan2(Slot, Slot),
+    /// `min(a, b)`
+    Min(Slot, Slot),
+    /// `max(a, b)`
+    Max(Slot, Slot),
+    /// `1.0` if `a < b` else `0.0`
+    Lt(Slot, Slot),
+    /// `1.0` if `a <= b` else `0.0`
+    Le(Slot, Slot),
+    /// `then` if condition slot `c` is non-zero, else `otherwise`: `Select(c, then, otherwise)`
+    Select(Slot, Slot, Slot),
+    /// `then` if `modes[k]`, else `otherwise`: `SelectMode(k, then, otherwise)`
+    SelectMode(u32, Slot, Slot),
+}
+
+/// A compiled straight-line program.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Tape {
+    /// Constant values, stored in slots `0..consts.len()`.
+    pub consts: Vec<f64>,
+    /// `(slot, i)`: copy `y[i]`.
+    pub load_y: Vec<(Slot, u32)>,
+    /// `(slot, i)`: copy `yp[i]`.
+    pub load_yp: Vec<(Slot, u32)>,
+    /// `(slot, k)`: copy `p[k]`.
+    pub load_p: Vec<(Slot, u32)>,
+    /// Slot of `t`, if used.
+    pub load_t: Option<Slot>,
+    /// The body.
+    pub instrs: Vec<Instr>,
+    /// First temporary slot; instruction `k` writes `first_temp + k`.
+    pub first_temp: u32,
+    /// Slot holding each requested result.
+    pub results: Vec<Slot>,
+    /// Largest mode index read plus one (0 if none), checked against `Point::modes`.
+    pub n_modes_read: usize,
+}
+
+impl Tape {
+    /// Total registers.
+    pub fn n_slots(&self) -> usize {
+        self.first_temp as usize + self.instrs.len()
+    }
+
+    /// A register file with the constants in place.
+    pub fn new_regs(&self) -> Vec<f64> {
+        let mut regs = vec![0.0; self.n_slots()];
+        regs[..self.consts.len()].copy_from_slice(&self.consts);
+        regs
+    }
+
+    /// Sizes for [`TapeStats`](super::spec::TapeStats).
+    pub fn size(&self) -> TapeSize {
+        TapeSize {
+            instructions: self.instrs.len(),
+            slots: self.n_slots(),
+            loads: self.load_y.len()
+                + self.load_yp.len()
+                + self.load_p.len()
+                + usize::from(self.load_t.is_some()),
+        }
+    }
+
+    /// Prologue: copies the used inputs into their slots.
+    ///
+    /// # Panics
+    /// If a slice of `at` is shorter than the layout the tape was compiled for.
+    #[inline]
+    pub fn load(&self, regs: &mut [f64], at: &Point) {
+        for &(s, i) in &self.load_y {
+            regs[s as usize] = at.y[i as usize];
+        }
+        for &(s, i) in &self.load_yp {
+            regs[s as usize] = at.yp[i as usize];
+        }
+        for &(s, k) in &self.load_p {
+            regs[s as usize] = at.p[k as usize];
+        }
+        if let Some(s) = self.load_t {
+            regs[s as usize] = at.t;
+        }
+    }
+
+    /// Body: executes every instruction.
+    ///
+    /// # Panics
+    /// If `modes` is shorter than the number of event conditions the tape reads.
+    #[inline]
+    pub fn run(&self, regs: &mut [f64], modes: &[bool]) {
+        assert!(
+            modes.len() >= self.n_modes_read,
+            "Point::modes has {} entries but the system has {} event conditions",
+            modes.len(),
+            self.n_modes_read
+        );
+        let base = self.first_temp as usize;
+        for (k, ins) in self.instrs.iter().enumerate() {
+            let r = |s: Slot| regs[s as usize];
+            let v = match *ins {
+                Instr::Add(a, b) => r(a) + r(b),
+                Instr::Sub(a, b) => r(a) - r(b),
+                Instr::Mul(a, b) => r(a) * r(b),
+                Instr::Div(a, b) => r(a) / r(b),
+                Instr::MulAdd(a, b, c) => r(a) * r(b) + r(c),
+                Instr::MulSub(a, b, c) => r(a) * r(b) - r(c),
+                Instr::NegMulAdd(a, b, c) => r(c) - r(a) * r(b),
+                Instr::Neg(a) => -r(a),
+                Instr::Square(a) => {
+                    let x = r(a);
+                    x * x
+                }
+                Instr::PowI(a, n) => r(a).powi(n),
+                Instr::Pow(a, b) => crate::expr::arena::pow(r(a), r(b)),
+                Instr::Sin(a) => r(a).sin(),
+                Instr::Cos(a) => r(a).cos(),
+                Instr::Sqrt(a) => r(a).sqrt(),
+                Instr::Exp(a) => r(a).exp(),
+                Instr::Abs(a) => r(a).abs(),
+                Instr::Call(op, a) => op.apply(r(a)),
+                Instr::Atan2(a, b) => r(a).atan2(r(b)),
+                Instr::Min(a, b) => r(a).min(r(b)),
+                Instr::Max(a, b) => r(a).max(r(b)),
+                Instr::Lt(a, b) => f64::from(u8::from(r(a) < r(b))),
+                Instr::Le(a, b) => f64::from(u8::from(r(a) <= r(b))),
+                // Both branches were computed (cheap, and a NaN in the untaken one is simply
+                // not picked); only the choice depends on the condition.
+                Instr::Select(c, t, o) => {
+                    if r(c) != 0.0 {
+                        r(t)
+                    } else {
+                        r(o)
+                    }
+                }
+                Instr::SelectMode(m, t, o) => {
+                    if modes[m as usize] {
+                        r(t)
+                    } else {
+                        r(o)
+                    }
+                }
+            };
+            regs[base + k] = v;
+        }
+    }
+
+    /// Epilogue: copies result `i` to `out[i]`.
+    #[inline]
+    pub fn store(&self, regs: &[f64], out: &mut [f64]) {
+        assert_eq!(
+            out.len(),
+            self.results.len(),
+            "output buffer has the wrong length"
+        );
+        for (o, &s) in out.iter_mut().zip(&self.results) {
+            *o = regs[s as usize];
+        }
+    }
+}
