@@ -9,7 +9,9 @@
 
 pub mod eval;
 pub mod expr;
+pub mod flatten;
 pub mod format;
 pub mod model;
+pub mod reduce;
 pub mod structure;
 pub mod units;

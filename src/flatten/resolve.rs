@@ -8,7 +8,7 @@ use super::connect::connection_equations;
 use super::error::{suggest, FlattenError};
 use super::instantiate::{Declarations, Entity, PendingValue, Scope};
 use super::{EquationOrigin, FlatEquation, FlatEvent, FlatModel, FlatParam, FlatVar};
-use crate::expr::parse::{parse_condition, parse_equation, parse_expr, Span};
+use crate::expr::parse::{parse_condition, parse_equation, parse_expr, ParseError, Resolver, Span};
 use crate::expr::{display, ExprArena, ExprId, Symbol};
 use crate::model::{Location, Text, Value};
 use crate::units::{self, parse_quantity, Dim, Dimension, UnitError};
@@ -115,14 +115,10 @@ fn parse_in_scope<T>(
     text: &Text,
     allowed: Allowed,
     context: &str,
-    parse: impl FnOnce(
-        &str,
-        &mut ExprArena,
-        &mut dyn FnMut(&str, Span) -> Result<ExprId, String>,
-    ) -> Result<T, crate::expr::parse::ParseError>,
+    parse: impl FnOnce(&str, &mut ExprArena, &mut Resolver) -> Result<T, ParseError>,
 ) -> Result<T, FlattenError> {
     let failure: RefCell<Option<FlattenError>> = RefCell::new(None);
-    let mut resolve = |name: &str, span: Span| -> Result<ExprId, String> {
+    let mut resolve = |name: &str, span: Span, _: &mut ExprArena| -> Result<ExprId, String> {
         names
             .lookup(scope, name, allowed, text.loc.shifted(span.start), context)
             .map_err(|e| {

@@ -1,0 +1,102 @@
+//! Structural errors, in the user's names with the place each equation and variable was
+//! declared.
+
+use std::fmt;
+
+use thiserror::Error;
+
+use crate::model::Location;
+
+/// A variable named in a structural error.
+#[derive(Clone, Debug)]
+pub struct NamedVar {
+    /// Flat name.
+    pub name: String,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// An equation named in a structural error.
+#[derive(Clone, Debug)]
+pub struct NamedEq {
+    /// Its text, or what generated it.
+    pub describe: String,
+    /// Where it is written.
+    pub loc: Location,
+}
+
+/// Lists items one per line, each with its location.
+struct Listing<'a, T>(&'a [T]);
+
+impl fmt::Display for Listing<'_, NamedVar> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for v in self.0 {
+            write!(f, "\n    {} (declared at {})", v.name, v.loc)?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Listing<'_, NamedEq> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for e in self.0 {
+            write!(f, "\n    {} (at {})", e.describe, e.loc)?;
+        }
+        Ok(())
+    }
+}
+
+/// The model's structure does not allow simulation.
+#[derive(Debug, Error)]
+pub enum ReduceError {
+    /// Too few or too many equations, or a part of the model that is structurally singular.
+    #[error(
+        "model `{model}` is structurally singular: {n_equations} equations for {n_unknowns} unknowns\
+         {}{}",
+        if .underdetermined.is_empty() { String::new() } else {
+            format!("\n  under-determined: no equation left for{}", Listing(.underdetermined)) },
+        if .overdetermined.is_empty() { String::new() } else {
+            format!("\n  over-determined: these equations have no unknown left to determine{}", Listing(.overdetermined)) }
+    )]
+    Singular {
+        /// Model name.
+        model: String,
+        /// Equations after alias elimination.
+        n_equations: usize,
+        /// Unknowns after alias elimination.
+        n_unknowns: usize,
+        /// Variables that no equation determines.
+        underdetermined: Vec<NamedVar>,
+        /// Equations that determine nothing new.
+        overdetermined: Vec<NamedEq>,
+    },
+    /// Balanced, but of differentiation index above 1.
+    #[error(
+        "model `{model}` has differentiation index above 1: these equations would have to be \
+         differentiated (times in brackets), which needs index reduction (not yet supported){}\n  \
+         variables involved:{}",
+        .equations.iter().map(|(e, k)| format!("\n    [{k}] {} (at {})", e.describe, e.loc)).collect::<String>(),
+        Listing(.variables)
+    )]
+    HigherIndex {
+        /// Model name.
+        model: String,
+        /// Equations and how often each must be differentiated.
+        equations: Vec<(NamedEq, u32)>,
+        /// Variables of the high-index part.
+        variables: Vec<NamedVar>,
+    },
+    /// A `reinit` of a variable that is not a state.
+    #[error("{loc}: event `{event}` re-initialises `{var}`, which is not a state (der({var}) appears in no equation)")]
+    ReinitNotState {
+        /// The event.
+        event: String,
+        /// The variable.
+        var: String,
+        /// Where the event is declared.
+        loc: Location,
+    },
+    /// A bug-level inconsistency reported instead of panicking.
+    #[error("internal error in structural analysis: {0}")]
+    Internal(String),
+}
