@@ -23,8 +23,8 @@
 //!
 //! Angles are dimensionless ([module docs](super)), so `sin(phi)` is fine for `phi` in rad.
 //!
-//! Inference is one forward sweep over the sub-DAG in increasing id order (children before
-//! parents), so deep expressions cannot overflow the stack.
+//! Inference visits children before parents with an explicit stack, so deep expressions cannot
+//! overflow the call stack; a [`DimChecker`] remembers dimensions across expressions.
 
 use super::Dimension;
 use crate::expr::{BinaryOp, ExprArena, ExprId, Node, Symbol, UnaryOp};
@@ -122,14 +122,14 @@ impl std::error::Error for DimError {}
 ///
 /// `dim_of` gives the dimension of each symbol. It is never asked about `Der(v)`, whose dimension
 /// is `dim_of(Var(v)) / s`, nor about `Time`, which is in s. Errors name the two dimensions that
-/// disagree and the offending subexpression.
+/// disagree and the offending subexpression. To check many expressions of one arena, use a
+/// [`DimChecker`], which shares work between them.
 pub fn infer(
     arena: &ExprArena,
     e: ExprId,
     dim_of: &dyn Fn(Symbol) -> Dimension,
 ) -> Result<Dim, DimError> {
-    let dims = infer_all(arena, &[e], dim_of)?;
-    Ok(dims[&e])
+    DimChecker::new(arena, dim_of).infer(e)
 }
 
 /// Checks `lhs = rhs`: both sides' dimensions agree (a wildcard agrees with anything).
@@ -139,23 +139,68 @@ pub fn check_equation(
     rhs: ExprId,
     dim_of: &dyn Fn(Symbol) -> Dimension,
 ) -> Result<(), DimError> {
-    let dims = infer_all(arena, &[lhs, rhs], dim_of)?;
-    unify(dims[&lhs], dims[&rhs], lhs, DimContext::Equation).map(|_| ())
+    DimChecker::new(arena, dim_of).check_equation(lhs, rhs)
 }
 
-/// The dimension of every node reachable from `roots`.
-fn infer_all(
-    arena: &ExprArena,
-    roots: &[ExprId],
-    dim_of: &dyn Fn(Symbol) -> Dimension,
-) -> Result<HashMap<ExprId, Dim>, DimError> {
-    let order = arena.reachable(roots);
-    let mut dims: HashMap<ExprId, Dim> = HashMap::with_capacity(order.len());
-    for id in order {
-        let d = node_dim(arena, id, &dims, dim_of)?;
-        dims.insert(id, d);
+/// Dimension inference over many expressions of one arena, remembering every node's dimension.
+///
+/// Equations of a flattened model share most of their subexpressions (the arena is
+/// hash-consed), so checking them one by one with [`check_equation`] would revisit shared nodes
+/// for every equation. A checker visits each node once over its whole lifetime: checking a model
+/// is linear in the number of distinct nodes.
+pub struct DimChecker<'a> {
+    arena: &'a ExprArena,
+    dim_of: &'a dyn Fn(Symbol) -> Dimension,
+    /// Dimensions of the nodes inferred so far (failures are not stored).
+    memo: HashMap<ExprId, Dim>,
+}
+
+impl<'a> DimChecker<'a> {
+    /// A checker for expressions of `arena`, with symbol dimensions from `dim_of` (see [`infer`]).
+    pub fn new(arena: &'a ExprArena, dim_of: &'a dyn Fn(Symbol) -> Dimension) -> Self {
+        Self {
+            arena,
+            dim_of,
+            memo: HashMap::new(),
+        }
     }
-    Ok(dims)
+
+    /// Infers the dimension of `e` (see [`infer`]).
+    pub fn infer(&mut self, e: ExprId) -> Result<Dim, DimError> {
+        if let Some(&d) = self.memo.get(&e) {
+            return Ok(d);
+        }
+        // Iterative post-order over the nodes not yet inferred: a node is computed once all its
+        // children are, so deep expressions cannot overflow the call stack.
+        let mut stack = vec![e];
+        while let Some(&id) = stack.last() {
+            if self.memo.contains_key(&id) {
+                stack.pop();
+                continue;
+            }
+            let before = stack.len();
+            let memo = &self.memo;
+            stack.extend(
+                self.arena
+                    .node(id)
+                    .children()
+                    .filter(|c| !memo.contains_key(c)),
+            );
+            if stack.len() == before {
+                stack.pop();
+                let d = node_dim(self.arena, id, &self.memo, self.dim_of)?;
+                self.memo.insert(id, d);
+            }
+        }
+        Ok(self.memo[&e])
+    }
+
+    /// Checks `lhs = rhs` (see [`check_equation`]).
+    pub fn check_equation(&mut self, lhs: ExprId, rhs: ExprId) -> Result<(), DimError> {
+        let l = self.infer(lhs)?;
+        let r = self.infer(rhs)?;
+        unify(l, r, lhs, DimContext::Equation).map(|_| ())
+    }
 }
 
 /// The dimension of node `id`, given the dimensions of its children in `dims`.

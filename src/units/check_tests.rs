@@ -243,3 +243,35 @@ fn deep_expressions_do_not_overflow_the_stack() {
     }
     assert_eq!(known(&a, e), Dimension::LENGTH);
 }
+
+#[test]
+fn a_checker_shares_work_across_equations_and_agrees_with_infer() {
+    let mut a = ExprArena::new();
+    let (x, v, m, tau) = (a.var(X), a.var(V), a.param(0), a.param(1));
+    let (dx, dv) = (a.der(X), a.der(V));
+    let vt = a.mul(v, tau);
+    let shared = a.add(x, vt); // m, used by all three equations below
+    let over_tau = a.div(shared, tau); // m/s
+    let mv = a.mul(m, v);
+    let bad = a.add(mv, shared); // kg*m/s + m
+    let mut checker = DimChecker::new(&a, &dims);
+    assert_eq!(checker.check_equation(dx, over_tau), Ok(()));
+    let err = checker.check_equation(dv, bad).err();
+    assert_eq!(
+        err.map(|e| (e.node, e.context)),
+        Some((bad, DimContext::Sum))
+    );
+    // The failure does not poison later checks; results match the free functions.
+    let over_tau2 = a.div(over_tau, tau);
+    let mut checker = DimChecker::new(&a, &dims);
+    assert_eq!(checker.check_equation(dx, over_tau), Ok(()));
+    assert!(checker.check_equation(dv, bad).is_err());
+    assert_eq!(checker.check_equation(dv, over_tau2), Ok(()));
+    for e in [shared, over_tau, over_tau2, mv] {
+        assert_eq!(checker.infer(e), infer(&a, e, &dims));
+    }
+    assert_eq!(
+        checker.infer(over_tau2),
+        Ok(Dim::Known(Dimension::ACCELERATION))
+    );
+}

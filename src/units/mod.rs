@@ -34,7 +34,7 @@ pub mod quantity;
 mod table;
 pub mod unit;
 
-pub use check::{check_equation, infer, Dim, DimContext, DimError};
+pub use check::{check_equation, infer, Dim, DimChecker, DimContext, DimError};
 pub use dimension::Dimension;
 pub use error::UnitError;
 pub use quantity::{parse_quantity, quantity_in, quantity_in_unit, Quantity};

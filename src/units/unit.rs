@@ -85,7 +85,7 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
 /// positions count characters from the start of the whole `text`.
 pub(crate) fn parse_unit_in(text: &str, start: usize) -> Result<Unit, UnitError> {
     let tail = text.get(start..).unwrap_or("");
-    let base = text[..start.min(text.len())].chars().count();
+    let base = text.get(..start).map_or(0, |head| head.chars().count());
     let chars: Vec<(usize, char)> = tail
         .chars()
         .enumerate()
@@ -109,6 +109,10 @@ pub(crate) fn parse_unit_in(text: &str, start: usize) -> Result<Unit, UnitError>
         p.product()?
     };
     match p.tokens.get(p.at) {
+        // `Ym^1000` overflows and `ym^1000` underflows: neither is a usable unit.
+        None if !unit.scale.is_finite() || unit.scale == 0.0 => Err(UnitError::NotFinite {
+            text: text.to_string(),
+        }),
         None => Ok(unit),
         Some(t) => Err(p.error(t.pos, &format!("unexpected {}", t.kind.describe()))),
     }

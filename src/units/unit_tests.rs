@@ -185,6 +185,12 @@ fn syntax_errors_report_character_positions() {
     assert_eq!(position("0/s"), Some(0));
     assert!(position("m^100000").is_some());
     assert!(position(&"(".repeat(10_000)).is_some());
+    for s in ["Ym^1000", "ym^1000"] {
+        assert!(
+            matches!(parse_unit(s), Err(UnitError::NotFinite { .. })),
+            "{s}"
+        );
+    }
 }
 
 #[test]
