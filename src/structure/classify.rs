@@ -7,10 +7,10 @@
 //!    structurally singular, diagnosed there so the report names unknowns, not derivative orders;
 //! 3. otherwise the system is higher index, and Pantelides says what to differentiate.
 
-use super::pantelides::merged_graph;
+use super::pantelides::{self, merged_graph};
 use super::{
-    blt, diagnose, maximum_matching, pantelides, Block, DerivativeChain, Diagnosis, EqIdx,
-    Incidence, Matching, StructureError, VarIdx,
+    blt, diagnose, maximum_matching, Block, DerivativeChain, Diagnosis, EqIdx, Incidence, Matching,
+    StructureError, VarIdx,
 };
 
 /// What kind of system the flattener produced.
@@ -91,7 +91,7 @@ pub fn try_classify(
         .max()
         .unwrap_or(0) as usize;
     let max_passes = g.n_eqs().saturating_mul(max_order + 1).saturating_add(1);
-    match pantelides(g, var_derivative_of, max_passes) {
+    match pantelides::run(g, chain, max_passes) {
         Ok(r) => {
             let differentiate: Vec<(EqIdx, u32)> = g
                 .eqs()

@@ -36,6 +36,9 @@ pub use incidence::Incidence;
 pub use matching::{maximum_matching, Matching};
 pub use pantelides::{pantelides, PantelidesResult};
 
+#[cfg(test)]
+mod index_tests;
+
 /// Typed id of an equation (a row of an [`Incidence`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct EqIdx(pub u32);

@@ -89,7 +89,16 @@ pub fn pantelides(
     }
     let chain = DerivativeChain::new(var_derivative_of)?;
     check_nonsingular(g, &chain)?;
+    run(g, chain, max_passes)
+}
 
+/// The algorithm proper, for a validated chain of a system already known to be nonsingular in
+/// the merged graph (otherwise it stops only at `max_passes`).
+pub(crate) fn run(
+    g: &Incidence,
+    chain: DerivativeChain,
+    max_passes: usize,
+) -> Result<PantelidesResult, StructureError> {
     let n_orig = g.n_eqs();
     let mut st = State {
         graph: g.clone(),
