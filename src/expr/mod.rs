@@ -5,7 +5,14 @@
 pub mod arena;
 pub mod diff;
 pub mod display;
+mod lex;
 pub mod parse;
+pub mod solve;
 
 pub use arena::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
 pub use diff::{derivative, partials, time_derivative, DiffError};
+pub use parse::{
+    parse_condition, parse_equation, parse_expr, referenced_names, ParseError, ParseErrorKind,
+    Resolver, Span,
+};
+pub use solve::{solve_linear, LinearSolution};
