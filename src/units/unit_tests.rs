@@ -210,3 +210,42 @@ fn dimension_display_reparses_to_the_same_dimension() {
         assert_eq!(unit(&text).dim, d, "{text}");
     }
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A dimension with exponents of `twelfths[i] / 12` on base `i`.
+    fn from_twelfths(twelfths: [i32; 7]) -> Dimension {
+        let mut d = Dimension::NONE;
+        for (i, &t) in twelfths.iter().enumerate() {
+            let mut base = [0; 7];
+            base[i] = 1;
+            let factor = Dimension::new(base).pow_ratio(t, 12);
+            d = d * factor.unwrap_or(Dimension::NONE);
+        }
+        d
+    }
+
+    proptest! {
+        #[test]
+        fn any_dimension_display_reparses(twelfths in prop::array::uniform7(-36i32..=36)) {
+            let d = from_twelfths(twelfths);
+            let mut text = String::new();
+            d.write_base(&mut text).ok();
+            let parsed = parse_unit(&text);
+            prop_assert_eq!(parsed.map(|u| (u.dim, u.scale)), Ok((d, 1.0)), "{}", text);
+            // The annotated Display starts with the same text.
+            prop_assert!(d.to_string().starts_with(&text));
+        }
+
+        #[test]
+        fn formatted_numbers_parse_back(x in prop::num::f64::NORMAL, sci in any::<bool>()) {
+            let text = if sci { format!("{x:e} yd") } else { format!("{x}yd") };
+            let q = crate::units::parse_quantity(&text);
+            prop_assert_eq!(q.map(|q| q.si_value), Ok(x * 0.9144), "{}", text);
+            let bare = if sci { format!("{x:e}") } else { format!("{x}") };
+            prop_assert_eq!(crate::units::quantity_in(&bare, &Dimension::LENGTH), Ok(x));
+        }
+    }
+}
