@@ -7,18 +7,19 @@
 //! algorithm testable on hand-written graphs.
 //!
 //! Stages, each in its own file and each usable alone:
-//! 1. [`incidence`]: the bipartite graph.
+//! 1. [`incidence`]: the bipartite graph; [`chain`]: which column is `der` of which.
 //! 2. [`matching`]: maximum matching of equations to unknown columns (Hopcroft–Karp).
-//! 3. [`blt`]: block lower triangular order of a perfectly matched system (Tarjan's SCC).
-//! 4. [`diagnose`]: Dulmage–Mendelsohn style report of over-/under-determined parts.
-//! 5. [`pantelides`]: which equations must be differentiated when the system is higher index.
-//! 6. [`classify`]: the one call the engine makes, combining the above into an [`IndexVerdict`].
+//! 3. [`mod@blt`]: block lower triangular order of a perfectly matched system (Tarjan's SCC).
+//! 4. [`mod@diagnose`]: Dulmage–Mendelsohn style report of over-/under-determined parts.
+//! 5. [`mod@pantelides`]: which equations must be differentiated when the system is higher index.
+//! 6. [`mod@classify`]: the one call the engine makes, combining the above into an [`IndexVerdict`].
 //!
 //! Conventions: a column whose derivative also appears as a column is a *state*; for the
 //! index-1 test the *unknowns* are the highest derivative of every chain (`der(x)` for a state
 //! `x`, `z` itself for an algebraic `z`) and the states are treated as known. Every algorithm is
-//! iterative (no recursion), so 10⁵-equation models cannot overflow the stack, and runs in
-//! O(edges) or, for matching, O(edges·√rows).
+//! iterative (no recursion), so 10⁵-equation models cannot overflow the stack. Costs: BLT and
+//! diagnosis O(edges), matching O(edges·√rows); Pantelides runs one path search per equation
+//! (worst case O(rows·edges), near linear on physical models, whose augmenting paths are short).
 
 pub mod blt;
 pub mod chain;

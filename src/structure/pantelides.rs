@@ -70,7 +70,7 @@ impl PantelidesResult {
 ///
 /// `max_passes` bounds the differentiation order of any one equation; exceeding it gives
 /// [`StructureError::PassLimit`]. It is a safety net only: after the singularity check the
-/// algorithm always terminates (Pryce 2001); [`classify`](super::classify) passes a bound that
+/// algorithm always terminates (Pryce 2001); [`classify`](super::classify()) passes a bound that
 /// no nonsingular system reaches.
 ///
 /// # Errors
