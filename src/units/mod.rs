@@ -8,7 +8,7 @@
 //!
 //! - [`dimension`]: [`Dimension`], exponents over the seven SI base dimensions (rational, so
 //!   `sqrt` is exact).
-//! - [`unit`]: [`Unit`] (scale, offset, dimension) and [`parse_unit`] for `kg*m^2`, `km/h`, …;
+//! - [`unit`](mod@unit): [`Unit`] (scale, offset, dimension) and [`parse_unit`] for `kg*m^2`, `km/h`, …;
 //!   the symbol table with its sources lives in `table.rs`.
 //! - [`quantity`]: [`parse_quantity`] and [`quantity_in`] for `"<number> <unit>"` strings.
 //! - [`check`]: dimension inference over expressions of the arena.
