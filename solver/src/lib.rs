@@ -39,6 +39,7 @@
 
 mod callback;
 mod context;
+mod cvode;
 mod dense;
 mod error;
 mod flags;
@@ -49,6 +50,7 @@ mod stats;
 mod system;
 mod validate;
 
+pub use cvode::Cvode;
 pub use dense::DenseMatMut;
 pub use error::{Callback, CallbackError, SolverError};
 pub use ida::Ida;
