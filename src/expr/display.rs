@@ -199,3 +199,224 @@ fn expand(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::arena::CmpOp;
+    use crate::expr::parse::{parse_expr, Span};
+    use proptest::prelude::*;
+
+    const NAMES: [&str; 5] = ["x", "y", "z", "p", "body.m"];
+
+    fn name(s: Symbol) -> String {
+        match s {
+            Symbol::Var(i) => NAMES[i as usize].to_owned(),
+            Symbol::Param(i) => NAMES[3 + i as usize].to_owned(),
+            _ => unreachable!("to_text names only Var and Param"),
+        }
+    }
+
+    fn resolve(n: &str, _: Span, arena: &mut ExprArena) -> Result<ExprId, String> {
+        match NAMES.iter().position(|&m| m == n) {
+            Some(i @ 0..=2) => Ok(arena.var(i as u32)),
+            Some(i) => Ok(arena.param(i as u32 - 3)),
+            None => Err("unknown".to_owned()),
+        }
+    }
+
+    fn reprint(text: &str) -> String {
+        let mut a = ExprArena::new();
+        let e = parse_expr(text, &mut a, &mut resolve).unwrap();
+        let out = to_text(&a, e, &name);
+        let back = parse_expr(&out, &mut a, &mut resolve).unwrap();
+        assert_eq!(back, e, "{text} -> {out}");
+        out
+    }
+
+    #[test]
+    fn minimal_parentheses() {
+        let cases = [
+            ("x + y*z", "x + y * z"),
+            ("(x+y)*z", "(x + y) * z"),
+            ("x - (y - z)", "x - (y - z)"),
+            ("(x - y) - z", "x - y - z"),
+            ("x / (y * z)", "x / (y * z)"),
+            ("x / y / z", "x / y / z"),
+            ("-x^2", "-x^2"),
+            ("(-x)^2", "(-x)^2"),
+            ("2^3^x", "2^3^x"),
+            ("(2^x)^3", "(2^x)^3"),
+            ("x^-y", "x^(-y)"),
+            ("x^-2", "x^(-2)"),
+            ("x * -y", "x * (-y)"),
+            ("-x * y", "-x * y"),
+            ("-(x * y)", "-(x * y)"),
+            ("-(x + y)", "-(x + y)"),
+            ("x - -3", "x - (-3)"),
+            ("-2 * x", "-2 * x"),
+            ("z + -(x*y)", "z - x * y"),
+            ("z + (-x)*y", "z + (-x) * y"),
+            ("sin(x + y)^2", "sin(x + y)^2"),
+            ("der(x) * p", "der(x) * p"),
+            ("body.m * time", "body.m * time"),
+            (
+                "atan2(y, x) + min(x, 1) - max(p, z)",
+                "atan2(y, x) + min(x, 1) - max(p, z)",
+            ),
+            ("if(x < 1, y, 2)", "if(x < 1, y, 2)"),
+            (
+                "if(noevent(x + 1 >= y*2), -y, 2)",
+                "if(noevent(x + 1 >= y * 2), -y, 2)",
+            ),
+            ("log(x) + pow(x, 3)", "log(x) + x^3"),
+        ];
+        for (text, want) in cases {
+            assert_eq!(reprint(text), want, "{text}");
+        }
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for (text, want) in [
+            ("1e-20 * x", "1e-20 * x"),
+            ("2.5e+4 * x", "25000 * x"),
+            ("0.1 + x", "0.1 + x"),
+            ("123456789012345678 * x", "1.2345678901234568e17 * x"),
+            ("x * 5e-324", "x * 5e-324"),
+            ("x * 0.00001", "x * 0.00001"),
+            ("x * 0.000001", "x * 1e-6"),
+        ] {
+            assert_eq!(reprint(text), want, "{text}");
+        }
+        let mut a = ExprArena::new();
+        let pi = parse_expr("pi", &mut a, &mut resolve).unwrap();
+        assert_eq!(to_text(&a, pi, &name), "3.141592653589793");
+        let inf = a.constant(f64::INFINITY);
+        let nan = a.constant(f64::NAN);
+        let ninf = a.constant(f64::NEG_INFINITY);
+        for (c, want) in [(inf, f64::INFINITY), (ninf, f64::NEG_INFINITY)] {
+            let back = parse_expr(&to_text(&a, c, &name), &mut a, &mut resolve).unwrap();
+            assert_eq!(a.eval(back, &mut |_| 0.0), want);
+        }
+        let back = parse_expr(&to_text(&a, nan, &name), &mut a, &mut resolve).unwrap();
+        assert!(a.eval(back, &mut |_| 0.0).is_nan());
+    }
+
+    #[test]
+    fn very_deep_sums_print_and_parse_back() {
+        let mut a = ExprArena::new();
+        let mut acc = a.var(0);
+        for k in 0..50_000 {
+            let v = a.symbol(if k % 2 == 0 {
+                Symbol::Var(1)
+            } else {
+                Symbol::Param(0)
+            });
+            let c = a.constant(f64::from(k));
+            let t = a.mul(c, v);
+            acc = a.add(acc, t);
+        }
+        let text = to_text(&a, acc, &name);
+        // 0·y folds away; the rest is one flat, parenthesis-free sum.
+        assert!(
+            text.starts_with("x + p + y * 2 + p * 3 + "),
+            "{}",
+            &text[..40]
+        );
+        assert!(!text.contains('('));
+        let back = parse_expr(&text, &mut a, &mut resolve).unwrap();
+        assert_eq!(back, acc);
+    }
+
+    /// A random expression built directly with the arena constructors (every operator, both
+    /// `if` kinds, derivatives, time, negative and extreme constants).
+    #[derive(Clone, Debug)]
+    enum Ast {
+        Sym(u8),
+        Const(f64),
+        Un(usize, Box<Ast>),
+        Bin(u8, Box<Ast>, Box<Ast>),
+        If(bool, u8, Box<[Ast; 4]>),
+    }
+
+    fn ast() -> impl Strategy<Value = Ast> {
+        let leaf = prop_oneof![
+            (0u8..8).prop_map(Ast::Sym),
+            prop_oneof![
+                prop::sample::select(vec![0.0, 1.0, -1.0, 2.0, 0.5, -3.25, 1e-20, -7e300]),
+                prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL,
+            ]
+            .prop_map(Ast::Const),
+        ];
+        leaf.prop_recursive(5, 40, 4, |inner| {
+            prop_oneof![
+                (0usize..15, inner.clone()).prop_map(|(k, a)| Ast::Un(k, Box::new(a))),
+                (0u8..8, inner.clone(), inner.clone()).prop_map(|(k, a, b)| Ast::Bin(
+                    k,
+                    Box::new(a),
+                    Box::new(b)
+                )),
+                (
+                    any::<bool>(),
+                    0u8..4,
+                    [inner.clone(), inner.clone(), inner.clone(), inner]
+                )
+                    .prop_map(|(ev, c, xs)| Ast::If(ev, c, Box::new(xs))),
+            ]
+        })
+    }
+
+    fn build(a: &mut ExprArena, t: &Ast) -> ExprId {
+        match t {
+            Ast::Sym(k) => a.symbol(match k {
+                0..=2 => Symbol::Var(u32::from(*k)),
+                3 | 4 => Symbol::Param(u32::from(k - 3)),
+                5 | 6 => Symbol::Der(u32::from(k - 5)),
+                _ => Symbol::Time,
+            }),
+            Ast::Const(c) => a.constant(*c),
+            Ast::Un(k, x) => {
+                let x = build(a, x);
+                let op = if *k == 14 {
+                    UnaryOp::Neg
+                } else {
+                    UnaryOp::NAMED[*k]
+                };
+                a.unary(op, x)
+            }
+            Ast::Bin(k, x, y) => {
+                let (x, y) = (build(a, x), build(a, y));
+                let op = [
+                    BinaryOp::Add,
+                    BinaryOp::Sub,
+                    BinaryOp::Mul,
+                    BinaryOp::Div,
+                    BinaryOp::Pow,
+                    BinaryOp::Atan2,
+                    BinaryOp::Min,
+                    BinaryOp::Max,
+                ][usize::from(*k)];
+                a.binary(op, x, y)
+            }
+            Ast::If(ev, c, xs) => {
+                let [l, r, t, o] = [0, 1, 2, 3].map(|i| build(a, &xs[i]));
+                let kind = if *ev { IfKind::Event } else { IfKind::NoEvent };
+                let cmp = [CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge][usize::from(*c)];
+                a.if_then_else(kind, cmp, l, r, t, o)
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(500))]
+        #[test]
+        fn printed_text_parses_back_to_the_same_node(t in ast()) {
+            let mut a = ExprArena::new();
+            let e = build(&mut a, &t);
+            let text = to_text(&a, e, &name);
+            let back = parse_expr(&text, &mut a, &mut resolve);
+            prop_assert_eq!(back, Ok(e), "{}", text);
+        }
+    }
+}

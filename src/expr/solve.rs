@@ -10,6 +10,8 @@
 //! piecewise constant) and `s` under `sign()` (whose derivative is 0). Whether the coefficient
 //! is safe to divide by (a non-zero constant, parameters only, ...) is the caller's decision.
 
+use std::collections::HashSet;
+
 use super::arena::{ExprArena, ExprId, Node, Symbol, UnaryOp};
 use super::diff::derivative;
 
@@ -41,16 +43,25 @@ pub fn solve_linear(arena: &mut ExprArena, e: ExprId, s: Symbol) -> Option<Linea
 }
 
 /// Whether `s` occurs in a place where [`derivative`] does not see it: an `if` condition or the
-/// argument of `sign()`.
+/// argument of `sign()`. One forward sweep marks the nodes that depend on `s` (children come
+/// first), so the check is linear in the size of `e`.
 fn hidden_dependence(arena: &ExprArena, e: ExprId, s: Symbol) -> bool {
-    arena
-        .reachable(&[e])
-        .into_iter()
-        .any(|id| match arena.node(id) {
-            Node::If { lhs, rhs, .. } => arena.depends_on(lhs, s) || arena.depends_on(rhs, s),
-            Node::Unary(UnaryOp::Sign, x) => arena.depends_on(x, s),
+    let mut dep: HashSet<ExprId> = HashSet::new();
+    for id in arena.reachable(&[e]) {
+        let node = arena.node(id);
+        let hidden = match node {
+            Node::If { lhs, rhs, .. } => dep.contains(&lhs) || dep.contains(&rhs),
+            Node::Unary(UnaryOp::Sign, x) => dep.contains(&x),
             _ => false,
-        })
+        };
+        if hidden {
+            return true;
+        }
+        if node == Node::Sym(s) || node.children().any(|c| dep.contains(&c)) {
+            dep.insert(id);
+        }
+    }
+    false
 }
 
 #[cfg(test)]
