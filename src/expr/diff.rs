@@ -9,7 +9,7 @@
 //! - [`time_derivative`]: `d e / dt` by the chain rule through the variables, used for `der(expr)`
 //!   in model text and by index reduction.
 //!
-//! Both modes use the same local rule for each operator ([`chain`]), so they agree by
+//! Both modes use the same local rule for each operator (`chain`), so they agree by
 //! construction up to the order of the sums. Results go through the arena constructors, which
 //! fold constants and drop `· 0`, `+ 0`, `· 1`; zero partials are recognised structurally (the
 //! constant `0`) and never materialise garbage nodes.
