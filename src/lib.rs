@@ -12,6 +12,8 @@ pub mod expr;
 pub mod flatten;
 pub mod format;
 pub mod model;
+pub mod pipeline;
 pub mod reduce;
+pub mod sim;
 pub mod structure;
 pub mod units;

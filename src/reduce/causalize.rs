@@ -372,6 +372,7 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         var_values,
         param_names,
         param_values: flat.params.iter().map(|p| p.value).collect(),
+        param_units: flat.params.iter().map(|p| (p.unit.clone(), p.dim)).collect(),
         events,
         report,
     })

@@ -13,6 +13,7 @@ pub mod error;
 
 use crate::expr::{CmpOp, ExprArena, ExprId};
 use crate::flatten::FlatModel;
+use crate::units::Dimension;
 
 pub use error::{NamedEq, NamedVar, ReduceError};
 
@@ -119,6 +120,8 @@ pub struct ReducedSystem {
     pub param_names: Vec<String>,
     /// Parameter values as expressions of other parameters (defaults).
     pub param_values: Vec<ExprId>,
+    /// Declared unit text and dimension of each parameter.
+    pub param_units: Vec<(String, Dimension)>,
     /// Events.
     pub events: Vec<ReducedEvent>,
     /// What was done.

@@ -1,0 +1,84 @@
+//! Simulation settings.
+
+/// Which integrator runs the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolverChoice {
+    /// CVODE BDF when the model reduced to an explicit ODE, IDA otherwise.
+    Auto,
+    /// IDA (variable-order BDF for DAEs), always applicable.
+    Ida,
+    /// CVODE with BDF (stiff problems); needs an explicit ODE.
+    CvodeBdf,
+    /// CVODE with Adams-Moulton (smooth non-stiff problems); needs an explicit ODE.
+    CvodeAdams,
+}
+
+impl SolverChoice {
+    /// Parses `auto`, `ida`, `cvode-bdf`, `cvode-adams`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "auto" => Some(Self::Auto),
+            "ida" => Some(Self::Ida),
+            "cvode-bdf" | "cvode" => Some(Self::CvodeBdf),
+            "cvode-adams" => Some(Self::CvodeAdams),
+            _ => None,
+        }
+    }
+
+    /// The name as written in model files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Ida => "ida",
+            Self::CvodeBdf => "cvode-bdf",
+            Self::CvodeAdams => "cvode-adams",
+        }
+    }
+}
+
+/// When results are recorded (always also at the start, at every event and at the end).
+#[derive(Clone, Debug, PartialEq)]
+pub enum OutputTimes {
+    /// Every `dt` from the start time.
+    Interval(f64),
+    /// These times (ascending, inside the interval).
+    Times(Vec<f64>),
+}
+
+/// Settings of one simulation.
+#[derive(Clone, Debug)]
+pub struct SimOptions {
+    /// Start time, s.
+    pub t_start: f64,
+    /// Stop time, s.
+    pub t_end: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance (same for every unknown).
+    pub atol: f64,
+    /// Integrator.
+    pub solver: SolverChoice,
+    /// Recorded times.
+    pub output: OutputTimes,
+    /// Largest step, s (None: the integrator decides).
+    pub max_step: Option<f64>,
+    /// Step budget between two outputs.
+    pub max_steps: i64,
+}
+
+impl Default for SimOptions {
+    /// 1 s with rtol 1e-6 / atol 1e-8 (about six significant digits, the usual engineering
+    /// default of Modelica tools and SUNDIALS examples), 500 output intervals, automatic solver.
+    fn default() -> Self {
+        Self {
+            t_start: 0.0,
+            t_end: 1.0,
+            rtol: 1e-6,
+            atol: 1e-8,
+            solver: SolverChoice::Auto,
+            output: OutputTimes::Interval(1.0 / 500.0),
+            max_step: None,
+            max_steps: 100_000,
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! What a simulation returns.
+
+use fairway_solver::Stats;
+
+/// An event that happened.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventRecord {
+    /// When, s.
+    pub t: f64,
+    /// Which (the event's name).
+    pub name: String,
+}
+
+/// Recorded trajectories and what the integrator did.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    /// Names of the recorded variables (columns of `rows`).
+    pub names: Vec<String>,
+    /// Recorded times, s (an event appears twice: before and after its actions).
+    pub times: Vec<f64>,
+    /// `rows[k][j]` is variable `names[j]` at `times[k]`.
+    pub rows: Vec<Vec<f64>>,
+    /// Events in the order they happened.
+    pub events: Vec<EventRecord>,
+    /// Integrator statistics summed over the whole run (restarts included).
+    pub stats: Stats,
+    /// The integrator used.
+    pub solver: &'static str,
+    /// The event that stopped the run early, if any.
+    pub stopped_by: Option<String>,
+}
+
+impl SimResult {
+    /// Column index of a variable.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The last recorded value of a variable.
+    pub fn final_value(&self, name: &str) -> Option<f64> {
+        let j = self.column(name)?;
+        self.rows.last().map(|r| r[j])
+    }
+
+    /// The trajectory of a variable.
+    pub fn series(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.column(name)?;
+        Some(self.rows.iter().map(|r| r[j]).collect())
+    }
+}

@@ -1,0 +1,265 @@
+//! The simulation loop: start values → consistent initialisation → integrate from output time to
+//! output time, handling events (record, re-initialise, restart, or stop) on the way.
+
+use fairway_solver::{
+    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, Stats, StepOutcome, Tolerances,
+};
+
+use super::adapter::{DaeAdapter, Inputs, Integrator, OdeAdapter};
+use super::error::SimError;
+use super::model::CompiledModel;
+use super::options::{OutputTimes, SimOptions, SolverChoice};
+use super::result::{EventRecord, SimResult};
+use crate::eval::Point;
+
+/// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`]).
+pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<SimResult, SimError> {
+    validate(model, p, opts)?;
+    let y0 = model.start_values(p);
+    for (name, &v) in model.y_names.iter().zip(&y0) {
+        if !v.is_finite() {
+            return Err(SimError::BadStart {
+                name: name.clone(),
+                value: v,
+            });
+        }
+    }
+    let times = output_times(opts);
+    let first_out = times.first().copied().unwrap_or(opts.t_end);
+    let solver_err = |source: SolverError| SimError::Solver {
+        model: model.name.clone(),
+        source,
+    };
+    let choice = match opts.solver {
+        SolverChoice::Auto if model.ode.is_some() => SolverChoice::CvodeBdf,
+        SolverChoice::Auto => SolverChoice::Ida,
+        other => other,
+    };
+    let directions: Vec<i32> = model
+        .events
+        .iter()
+        .map(|e| e.direction)
+        .chain(std::iter::repeat_n(0, model.dae.n_crossings()))
+        .collect();
+    let tol = Tolerances {
+        rtol: opts.rtol,
+        atol: Atol::Scalar(opts.atol),
+    };
+    match choice {
+        SolverChoice::Ida | SolverChoice::Auto => {
+            let mut inputs = Inputs {
+                p: p.to_vec(),
+                modes: vec![false; model.dae.n_crossings()],
+                ws: model.dae.workspace(),
+            };
+            let yp0 = vec![0.0; y0.len()];
+            let at = Point { t: opts.t_start, y: &y0, yp: &yp0, p, modes: &[] };
+            let mut modes = vec![false; model.dae.n_crossings()];
+            model.dae.conditions(&mut inputs.ws, &at, &mut modes);
+            inputs.modes = modes;
+            let sys = DaeAdapter { model: &model.dae, inputs };
+            let o = IdaOptions {
+                tol,
+                max_step: opts.max_step,
+                max_num_steps: Some(opts.max_steps),
+                stop_time: Some(opts.t_end),
+                root_directions: Some(directions),
+                ..IdaOptions::default()
+            };
+            let mut ida = Ida::new(sys, opts.t_start, &y0, &yp0, &o).map_err(solver_err)?;
+            let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states).collect();
+            ida.set_differential(&diff).map_err(solver_err)?;
+            ida.calc_ic(first_out).map_err(solver_err)?;
+            run_loop(model, &mut ida, opts, &times, "ida").map_err(solver_err)
+        }
+        SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
+            let Some(ode) = &model.ode else {
+                return Err(SimError::NotAnOde(model.name.clone()));
+            };
+            let mut inputs = Inputs {
+                p: p.to_vec(),
+                modes: vec![false; ode.n_crossings()],
+                ws: ode.workspace(),
+            };
+            let at = Point { t: opts.t_start, y: &y0, yp: &[], p, modes: &[] };
+            let mut modes = vec![false; ode.n_crossings()];
+            ode.conditions(&mut inputs.ws, &at, &mut modes);
+            inputs.modes = modes;
+            let sys = OdeAdapter { model: ode, inputs };
+            let (method, name) = if choice == SolverChoice::CvodeAdams {
+                (Method::Adams, "cvode-adams")
+            } else {
+                (Method::Bdf, "cvode-bdf")
+            };
+            let o = CvodeOptions {
+                method,
+                tol,
+                max_step: opts.max_step,
+                max_num_steps: Some(opts.max_steps),
+                stop_time: Some(opts.t_end),
+                root_directions: Some(directions),
+                ..CvodeOptions::default()
+            };
+            let mut cv = Cvode::new(sys, opts.t_start, &y0, &o).map_err(solver_err)?;
+            run_loop(model, &mut cv, opts, &times, name).map_err(solver_err)
+        }
+    }
+}
+
+fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
+    let bad = |m: String| Err(SimError::Options(m));
+    if p.len() != model.param_names.len() {
+        return bad(format!("{} parameter values for {} parameters", p.len(), model.param_names.len()));
+    }
+    if let Some(k) = p.iter().position(|v| !v.is_finite()) {
+        return bad(format!("parameter `{}` is not finite ({})", model.param_names[k], p[k]));
+    }
+    if !(o.t_start.is_finite() && o.t_end.is_finite() && o.t_end > o.t_start) {
+        return bad(format!("the stop time ({}) must be after the start time ({})", o.t_end, o.t_start));
+    }
+    if !(o.rtol > 0.0 && o.rtol.is_finite() && o.atol > 0.0 && o.atol.is_finite()) {
+        return bad(format!("tolerances must be positive (rtol {}, atol {})", o.rtol, o.atol));
+    }
+    match &o.output {
+        OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
+            return bad(format!("output interval must be positive ({dt})"));
+        }
+        OutputTimes::Times(ts) => {
+            if ts.windows(2).any(|w| w[1] < w[0]) || ts.iter().any(|t| !t.is_finite()) {
+                return bad("output times must be finite and ascending".into());
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Output times strictly after the start, up to and including the stop time.
+fn output_times(o: &SimOptions) -> Vec<f64> {
+    let mut ts: Vec<f64> = match &o.output {
+        OutputTimes::Interval(dt) => {
+            let n = ((o.t_end - o.t_start) / dt).floor() as usize;
+            (1..=n).map(|k| o.t_start + k as f64 * dt).collect()
+        }
+        OutputTimes::Times(ts) => ts.clone(),
+    };
+    ts.retain(|&t| t > o.t_start && t < o.t_end);
+    ts.push(o.t_end);
+    ts.dedup();
+    ts
+}
+
+fn add_stats(total: &mut Stats, s: &Stats) {
+    total.steps += s.steps;
+    total.residual_evals += s.residual_evals;
+    total.jacobian_residual_evals += s.jacobian_residual_evals;
+    total.jacobian_evals += s.jacobian_evals;
+    total.linear_setups += s.linear_setups;
+    total.nonlinear_iterations += s.nonlinear_iterations;
+    total.error_test_failures += s.error_test_failures;
+    total.nonlinear_failures += s.nonlinear_failures;
+    total.root_evals += s.root_evals;
+    total.last_order = s.last_order;
+    total.last_step = s.last_step;
+    total.current_time = s.current_time;
+}
+
+struct Recorder {
+    n_vars: usize,
+    outputs: Vec<f64>,
+    yp: Vec<f64>,
+    times: Vec<f64>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Recorder {
+    fn record(&mut self, integ: &mut dyn Integrator) {
+        integ.derivative(&mut self.yp);
+        integ.outputs(&self.yp, &mut self.outputs);
+        self.times.push(integ.time());
+        self.rows.push(self.outputs[..self.n_vars].to_vec());
+    }
+}
+
+fn run_loop(
+    model: &CompiledModel,
+    integ: &mut dyn Integrator,
+    opts: &SimOptions,
+    times: &[f64],
+    solver: &'static str,
+) -> Result<SimResult, SolverError> {
+    let n_y = model.y_names.len();
+    let n_user = model.events.len();
+    let mut rec = Recorder {
+        n_vars: model.n_vars(),
+        outputs: vec![0.0; model.dae.n_outputs()],
+        yp: vec![0.0; n_y],
+        times: Vec::with_capacity(times.len() + 1),
+        rows: Vec::with_capacity(times.len() + 1),
+    };
+    let mut events = Vec::new();
+    let mut total = Stats::default();
+    let mut stopped_by = None;
+    rec.record(integ);
+    let mut next = 0;
+    while next < times.len() {
+        match integ.advance(times[next])? {
+            StepOutcome::Reached { .. } | StepOutcome::StopTime { .. } => {
+                rec.record(integ);
+                next += 1;
+            }
+            StepOutcome::Root { t, which } => {
+                rec.record(integ);
+                let mut y = integ.state().to_vec();
+                let mut changed = false;
+                let mut stop = false;
+                // Re-initialisations use the values just before the event (all computed from
+                // the same pre-event outputs, so their order does not matter).
+                for (k, ev) in model.events.iter().enumerate() {
+                    if which.get(k).copied().unwrap_or(0) == 0 {
+                        continue;
+                    }
+                    events.push(EventRecord { t, name: ev.name.clone() });
+                    for &(slot, out) in &ev.reinit {
+                        y[slot] = rec.outputs[out];
+                        changed = true;
+                    }
+                    if ev.stop {
+                        stop = true;
+                        stopped_by.get_or_insert_with(|| ev.name.clone());
+                    }
+                }
+                // A crossing root means its condition switched: flip the held branch.
+                for (c, &w) in which.iter().enumerate().skip(n_user) {
+                    if w != 0 {
+                        let m = &mut integ.inputs().modes[c - n_user];
+                        *m = !*m;
+                        changed = true;
+                    }
+                }
+                if stop {
+                    if changed {
+                        integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
+                        rec.record(integ);
+                    }
+                    break;
+                }
+                if changed {
+                    add_stats(&mut total, &integ.stats());
+                    integ.restart(t, &y, times[next])?;
+                    rec.record(integ);
+                }
+            }
+        }
+    }
+    add_stats(&mut total, &integ.stats());
+    Ok(SimResult {
+        names: model.var_names.clone(),
+        times: rec.times,
+        rows: rec.rows,
+        events,
+        stats: total,
+        solver,
+        stopped_by,
+    })
+}
