@@ -2,8 +2,8 @@
 //!
 //! Stages, in order:
 //! 1. walk the nodes evaluated for the requested roots (held or direct `if` semantics);
-//! 2. count uses, and mark each single-use product feeding a sum or difference for fusion into a
-//!    `MulAdd`/`MulSub`/`NegMulAdd` superinstruction (it then gets no slot of its own);
+//! 2. count uses, and fold single-use operands into superinstructions (`a*b ± c`, `c ± a/b`,
+//!    `a*(b - c)`); a folded node gets no slot of its own;
 //! 3. give slots to constants, then inputs, then one temporary per emitted instruction;
 //! 4. emit instructions in increasing id order (children before parents).
 //!
@@ -15,7 +15,7 @@ use crate::expr::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, Unar
 
 use super::events::{operands, reachable, Condition, Conditions, IfSemantics};
 use super::spec::EvalError;
-use super::tape::{Instr, Slot, Tape};
+use super::tape::{push_load, Instr, Slot, Tape};
 
 /// How to decide `if`s while compiling: held modes (numbered by `Conditions`) or direct.
 #[derive(Clone, Copy)]
@@ -48,27 +48,7 @@ pub(crate) fn compile(arena: &ExprArena, roots: &[ExprId], ifs: Ifs) -> Result<T
     for r in roots {
         uses[r.index()] += 1;
     }
-    let fusable = |c: ExprId| -> bool {
-        uses[c.index()] == 1 && matches!(arena.node(c), Node::Binary(BinaryOp::Mul, _, _))
-    };
-    // `fused[id]` = the product operand folded into sum/difference `id`.
-    let mut fused: HashMap<ExprId, ExprId> = HashMap::new();
-    let mut inlined = vec![false; arena.len()];
-    for &id in &order {
-        if let Node::Binary(BinaryOp::Add | BinaryOp::Sub, a, b) = arena.node(id) {
-            let pick = if fusable(a) {
-                Some(a)
-            } else if fusable(b) {
-                Some(b)
-            } else {
-                None
-            };
-            if let Some(m) = pick {
-                fused.insert(id, m);
-                inlined[m.index()] = true;
-            }
-        }
-    }
+    let (fused, inlined) = plan_fusion(arena, &order, &uses);
 
     // Stage 3: slots for constants and inputs.
     let mut slot = vec![NO_SLOT; arena.len()];
@@ -79,18 +59,22 @@ pub(crate) fn compile(arena: &ExprArena, roots: &[ExprId], ifs: Ifs) -> Result<T
             tape.consts.push(f64::from_bits(bits));
         }
     }
+    // Inputs in symbol order (time, y, yp, p, each by index) so they load as contiguous runs.
+    let mut inputs: Vec<(Symbol, ExprId)> = order
+        .iter()
+        .filter_map(|&id| arena.as_symbol(id).map(|s| (s, id)))
+        .collect();
+    inputs.sort_unstable();
     let mut next = tape.consts.len();
-    for &id in &order {
-        if let Node::Sym(s) = arena.node(id) {
-            let sl = next as Slot;
-            next += 1;
-            slot[id.index()] = sl;
-            match s {
-                Symbol::Var(i) => tape.load_y.push((sl, i)),
-                Symbol::Der(i) => tape.load_yp.push((sl, i)),
-                Symbol::Param(k) => tape.load_p.push((sl, k)),
-                Symbol::Time => tape.load_t = Some(sl),
-            }
+    for (s, id) in inputs {
+        let sl = next as Slot;
+        next += 1;
+        slot[id.index()] = sl;
+        match s {
+            Symbol::Var(i) => push_load(&mut tape.load_y, sl, i),
+            Symbol::Der(i) => push_load(&mut tape.load_yp, sl, i),
+            Symbol::Param(k) => push_load(&mut tape.load_p, sl, k),
+            Symbol::Time => tape.load_t = Some(sl),
         }
     }
     tape.first_temp = u32::try_from(next).map_err(|_| EvalError::TooLarge { slots: next })?;
@@ -156,6 +140,51 @@ pub(crate) fn compile(arena: &ExprArena, roots: &[ExprId], ifs: Ifs) -> Result<T
     Ok(tape)
 }
 
+/// Chooses superinstructions. Returns `fused[parent] = child` and `inlined[child]`.
+///
+/// Only a child with exactly one use may be folded into its parent (otherwise its value is
+/// needed elsewhere and must live in a slot). Two passes, in priority order:
+/// 1. a sum or difference absorbs a product (`a*b ± c`) or else a quotient (`c ± a/b`);
+/// 2. a product not already absorbed absorbs a plain difference (`a * (b - c)`, the spring and
+///    damper shape).
+fn plan_fusion(
+    arena: &ExprArena,
+    order: &[ExprId],
+    uses: &[u32],
+) -> (HashMap<ExprId, ExprId>, Vec<bool>) {
+    let single_of = |c: ExprId, op: BinaryOp| -> bool {
+        uses[c.index()] == 1 && matches!(arena.node(c), Node::Binary(o, _, _) if o == op)
+    };
+    let mut fused: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut inlined = vec![false; arena.len()];
+    for &id in order {
+        if let Node::Binary(BinaryOp::Add | BinaryOp::Sub, a, b) = arena.node(id) {
+            let pick = [BinaryOp::Mul, BinaryOp::Div]
+                .into_iter()
+                .find_map(|op| [a, b].into_iter().find(|&c| single_of(c, op)));
+            if let Some(c) = pick {
+                fused.insert(id, c);
+                inlined[c.index()] = true;
+            }
+        }
+    }
+    for &id in order {
+        if inlined[id.index()] {
+            continue;
+        }
+        if let Node::Binary(BinaryOp::Mul, a, b) = arena.node(id) {
+            let pick = [a, b].into_iter().find(|&c| {
+                single_of(c, BinaryOp::Sub) && !fused.contains_key(&c) && !inlined[c.index()]
+            });
+            if let Some(c) = pick {
+                fused.insert(id, c);
+                inlined[c.index()] = true;
+            }
+        }
+    }
+    (fused, inlined)
+}
+
 /// Appends `instr` and returns the slot it writes.
 fn push(tape: &mut Tape, instr: Instr) -> Slot {
     let s = tape.first_temp.wrapping_add(tape.instrs.len() as u32);
@@ -185,6 +214,8 @@ fn binary(arena: &ExprArena, op: BinaryOp, a: ExprId, b: ExprId, slot: &[Slot]) 
         // Same case split as `expr::arena::pow`, decided once here instead of per call.
         BinaryOp::Pow => match arena.as_const(b) {
             Some(n) if n == 2.0 => Instr::Square(sa),
+            // `powi(3)` computes `x * (x * x)`, which equals `(x * x) * x` exactly.
+            Some(n) if n == 3.0 => Instr::Cube(sa),
             Some(n) if n.fract() == 0.0 && n.abs() <= 16.0 => Instr::PowI(sa, n as i32),
             _ => Instr::Pow(sa, sb),
         },
@@ -194,24 +225,31 @@ fn binary(arena: &ExprArena, op: BinaryOp, a: ExprId, b: ExprId, slot: &[Slot]) 
     }
 }
 
-/// A sum or difference with the single-use product `m` (one of `a`, `b`) folded in.
+/// Parent `op(a, b)` with its single-use operand `child` (one of `a`, `b`) folded in, as chosen by
+/// [`plan_fusion`]. Every form performs the same roundings in the same order as the unfused
+/// pair (`+` and `*` are commutative in IEEE arithmetic, so operand order may change).
 fn fused_instr(
     arena: &ExprArena,
     op: BinaryOp,
     a: ExprId,
     b: ExprId,
-    m: ExprId,
+    child: ExprId,
     slot: &[Slot],
 ) -> Instr {
-    let Node::Binary(BinaryOp::Mul, ma, mb) = arena.node(m) else {
+    let Node::Binary(cop, ca, cb) = arena.node(child) else {
         return binary(arena, op, a, b, slot);
     };
     let s = |x: ExprId| slot[x.index()];
-    match op {
-        BinaryOp::Add if m == a => Instr::MulAdd(s(ma), s(mb), s(b)),
-        BinaryOp::Add => Instr::MulAdd(s(ma), s(mb), s(a)),
-        BinaryOp::Sub if m == a => Instr::MulSub(s(ma), s(mb), s(b)),
-        BinaryOp::Sub => Instr::NegMulAdd(s(ma), s(mb), s(a)),
+    let other = if child == a { b } else { a };
+    let (x, y, o) = (s(ca), s(cb), s(other));
+    match (op, cop, child == a) {
+        (BinaryOp::Add, BinaryOp::Mul, _) => Instr::MulAdd(x, y, o),
+        (BinaryOp::Sub, BinaryOp::Mul, true) => Instr::MulSub(x, y, o),
+        (BinaryOp::Sub, BinaryOp::Mul, false) => Instr::NegMulAdd(x, y, o),
+        (BinaryOp::Add, BinaryOp::Div, _) => Instr::AddDiv(o, x, y),
+        (BinaryOp::Sub, BinaryOp::Div, true) => Instr::DivSub(x, y, o),
+        (BinaryOp::Sub, BinaryOp::Div, false) => Instr::SubDiv(o, x, y),
+        (BinaryOp::Mul, BinaryOp::Sub, _) => Instr::MulDiff(o, x, y),
         _ => binary(arena, op, a, b, slot),
     }
 }

@@ -37,10 +37,20 @@ pub(crate) enum Instr {
     MulSub(Slot, Slot, Slot),
     /// `c - a * b`
     NegMulAdd(Slot, Slot, Slot),
+    /// `a + b / c`
+    AddDiv(Slot, Slot, Slot),
+    /// `a - b / c`
+    SubDiv(Slot, Slot, Slot),
+    /// `a / b - c`
+    DivSub(Slot, Slot, Slot),
+    /// `a * (b - c)`
+    MulDiff(Slot, Slot, Slot),
     /// `-a`
     Neg(Slot),
     /// `a * a`
     Square(Slot),
+    /// `a * a * a`
+    Cube(Slot),
     /// `a^n` for a small integer `n`
     PowI(Slot, i32),
     /// `a^b` in general (same rules as [`crate::expr::arena::pow`])
@@ -73,17 +83,54 @@ pub(crate) enum Instr {
     SelectMode(u32, Slot, Slot),
 }
 
+/// `len` consecutive inputs `src[start..start + len]` copied to slots `slot..slot + len`.
+///
+/// Inputs get slots in symbol order, so a tape that reads all of `y` loads it with one copy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Run {
+    /// First destination slot.
+    pub slot: Slot,
+    /// First source index.
+    pub start: u32,
+    /// Number of values.
+    pub len: u32,
+}
+
+/// Appends input `src[index]` → `slot`, extending the last run when both are consecutive.
+pub(crate) fn push_load(runs: &mut Vec<Run>, slot: Slot, index: u32) {
+    if let Some(r) = runs.last_mut() {
+        if r.slot + r.len == slot && r.start + r.len == index {
+            r.len += 1;
+            return;
+        }
+    }
+    runs.push(Run {
+        slot,
+        start: index,
+        len: 1,
+    });
+}
+
+/// Copies each run of `src` into `regs`.
+#[inline]
+fn copy_runs(runs: &[Run], src: &[f64], regs: &mut [f64]) {
+    for r in runs {
+        let (s, i, n) = (r.slot as usize, r.start as usize, r.len as usize);
+        regs[s..s + n].copy_from_slice(&src[i..i + n]);
+    }
+}
+
 /// A compiled straight-line program.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Tape {
     /// Constant values, stored in slots `0..consts.len()`.
     pub consts: Vec<f64>,
-    /// `(slot, i)`: copy `y[i]`.
-    pub load_y: Vec<(Slot, u32)>,
-    /// `(slot, i)`: copy `yp[i]`.
-    pub load_yp: Vec<(Slot, u32)>,
-    /// `(slot, k)`: copy `p[k]`.
-    pub load_p: Vec<(Slot, u32)>,
+    /// Runs copied from `y`.
+    pub load_y: Vec<Run>,
+    /// Runs copied from `yp`.
+    pub load_yp: Vec<Run>,
+    /// Runs copied from `p`.
+    pub load_p: Vec<Run>,
     /// Slot of `t`, if used.
     pub load_t: Option<Slot>,
     /// The body.
@@ -114,9 +161,11 @@ impl Tape {
         TapeSize {
             instructions: self.instrs.len(),
             slots: self.n_slots(),
-            loads: self.load_y.len()
-                + self.load_yp.len()
-                + self.load_p.len()
+            loads: [&self.load_y, &self.load_yp, &self.load_p]
+                .iter()
+                .flat_map(|runs| runs.iter())
+                .map(|r| r.len as usize)
+                .sum::<usize>()
                 + usize::from(self.load_t.is_some()),
         }
     }
@@ -127,15 +176,9 @@ impl Tape {
     /// If a slice of `at` is shorter than the layout the tape was compiled for.
     #[inline]
     pub fn load(&self, regs: &mut [f64], at: &Point) {
-        for &(s, i) in &self.load_y {
-            regs[s as usize] = at.y[i as usize];
-        }
-        for &(s, i) in &self.load_yp {
-            regs[s as usize] = at.yp[i as usize];
-        }
-        for &(s, k) in &self.load_p {
-            regs[s as usize] = at.p[k as usize];
-        }
+        copy_runs(&self.load_y, at.y, regs);
+        copy_runs(&self.load_yp, at.yp, regs);
+        copy_runs(&self.load_p, at.p, regs);
         if let Some(s) = self.load_t {
             regs[s as usize] = at.t;
         }
@@ -164,10 +207,18 @@ impl Tape {
                 Instr::MulAdd(a, b, c) => r(a) * r(b) + r(c),
                 Instr::MulSub(a, b, c) => r(a) * r(b) - r(c),
                 Instr::NegMulAdd(a, b, c) => r(c) - r(a) * r(b),
+                Instr::AddDiv(a, b, c) => r(a) + r(b) / r(c),
+                Instr::SubDiv(a, b, c) => r(a) - r(b) / r(c),
+                Instr::DivSub(a, b, c) => r(a) / r(b) - r(c),
+                Instr::MulDiff(a, b, c) => r(a) * (r(b) - r(c)),
                 Instr::Neg(a) => -r(a),
                 Instr::Square(a) => {
                     let x = r(a);
                     x * x
+                }
+                Instr::Cube(a) => {
+                    let x = r(a);
+                    x * x * x
                 }
                 Instr::PowI(a, n) => r(a).powi(n),
                 Instr::Pow(a, b) => crate::expr::arena::pow(r(a), r(b)),

@@ -599,3 +599,69 @@ fn ode_rhs_jacobian_and_rates_in_outputs() {
         }
     }
 }
+
+#[test]
+fn every_superinstruction_is_one_instruction_and_exact() {
+    type Build = fn(&mut ExprArena, ExprId, ExprId, ExprId) -> ExprId;
+    let forms: [(&str, Build); 9] = [
+        ("a*b + c", |a, x, y, z| {
+            let m = a.mul(x, y);
+            a.add(m, z)
+        }),
+        ("c + a*b", |a, x, y, z| {
+            let m = a.mul(x, y);
+            a.add(z, m)
+        }),
+        ("a*b - c", |a, x, y, z| {
+            let m = a.mul(x, y);
+            a.sub(m, z)
+        }),
+        ("c - a*b", |a, x, y, z| {
+            let m = a.mul(x, y);
+            a.sub(z, m)
+        }),
+        ("c + a/b", |a, x, y, z| {
+            let d = a.div(x, y);
+            a.add(z, d)
+        }),
+        ("c - a/b", |a, x, y, z| {
+            let d = a.div(x, y);
+            a.sub(z, d)
+        }),
+        ("a/b - c", |a, x, y, z| {
+            let d = a.div(x, y);
+            a.sub(d, z)
+        }),
+        ("a*(b - c)", |a, x, y, z| {
+            let d = a.sub(y, z);
+            a.mul(x, d)
+        }),
+        ("a^3", |a, x, _, _| {
+            let three = a.constant(3.0);
+            a.pow(x, three)
+        }),
+    ];
+    let mut rng = Rng(11);
+    for (name, build) in forms {
+        let mut a = ExprArena::new();
+        let (x, y, z) = (a.var(0), a.var(1), a.var(2));
+        let e = build(&mut a, x, y, z);
+        let spec = DaeSpec {
+            n_y: 3,
+            n_p: 0,
+            residuals: vec![e, y, z],
+            roots: vec![],
+            outputs: vec![],
+        };
+        let dae = CompiledDae::compile(&mut a, &spec).unwrap();
+        assert_eq!(dae.stats().residual.instructions, 1, "{name}");
+        let mut ws = dae.workspace();
+        for _ in 0..100 {
+            let inp = random_inputs(&mut rng, 3, 0);
+            let mut r = [0.0; 3];
+            dae.residual(&mut ws, &inp.point(), &mut r);
+            let want = a.eval(e, &mut |s| inp.value(s));
+            assert_eq!(r[0].to_bits(), want.to_bits(), "{name}");
+        }
+    }
+}
