@@ -97,6 +97,7 @@ pub(crate) fn to_error(kind: Kind, cx: &FailContext<'_>) -> SolverError {
             };
         }
     }
+    let kind = blame_stalling_callback(kind, cx);
     let failed_callback = match kind {
         Kind::Residual { .. } | Kind::Convergence => Some(cx.main_callback),
         Kind::LinearSetup => Some(Callback::Jacobian),
@@ -166,6 +167,34 @@ pub(crate) fn to_error(kind: Kind, cx: &FailContext<'_>) -> SolverError {
             t,
             message,
         },
+    }
+}
+
+/// When the integrator stalls (too much work, repeated error-test or convergence failures) right
+/// where the residual/right-hand side keeps failing recoverably or producing NaN, the callback is
+/// the cause: the step size shrank towards the failing point until SUNDIALS gave up. "Right
+/// where" means within ten of the last attempted steps (plus round-off); a failure long before
+/// the stall was recovered from and is not blamed.
+fn blame_stalling_callback(kind: Kind, cx: &FailContext<'_>) -> Kind {
+    let stalled = matches!(
+        kind,
+        Kind::TooMuchWork | Kind::TooMuchAccuracy | Kind::ErrorTest | Kind::Convergence
+    );
+    let Some(f) = cx
+        .failure
+        .filter(|f| stalled && f.callback == cx.main_callback)
+    else {
+        return kind;
+    };
+    let near = (f.t - cx.t).abs() <= 10.0 * cx.step_size.abs() + 100.0 * f64::EPSILON * cx.t.abs();
+    let recoverable = matches!(
+        f.kind,
+        FailureKind::NonFinite { .. } | FailureKind::Returned(CallbackError::Recoverable)
+    );
+    if near && recoverable {
+        Kind::Residual { recoverable: true }
+    } else {
+        kind
     }
 }
 
@@ -240,7 +269,7 @@ mod tests {
     fn non_finite_only_from_matching_callback() {
         let f = CallbackFailure {
             callback: Callback::Residual,
-            t: 1.0,
+            t: 0.5, // well before the stall at t = 2 with steps of 0.1: not blamed for it
             kind: FailureKind::NonFinite { index: 4 },
         };
         let e = to_error(ida_kind(sys::IDA_REP_RES_ERR), &cx(Some(&f)));
@@ -254,6 +283,38 @@ mod tests {
         ));
         let e = to_error(ida_kind(sys::IDA_TOO_MUCH_WORK), &cx(Some(&f)));
         assert!(matches!(e, SolverError::TooMuchWork { steps: 10, .. }));
+    }
+
+    #[test]
+    fn stalls_blame_a_nearby_recoverable_callback_failure_only() {
+        let near = CallbackFailure {
+            callback: Callback::Residual,
+            t: 2.0 + 1e-9,
+            kind: FailureKind::Returned(CallbackError::Recoverable),
+        };
+        let mut c = cx(Some(&near));
+        c.step_size = 1e-9;
+        let e = to_error(ida_kind(sys::IDA_TOO_MUCH_WORK), &c);
+        assert!(
+            matches!(
+                e,
+                SolverError::ResidualFailed {
+                    recoverable: true,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        let far = CallbackFailure {
+            t: 1.0,
+            ..near.clone()
+        };
+        let c = FailContext {
+            failure: Some(&far),
+            ..c
+        };
+        let e = to_error(ida_kind(sys::IDA_TOO_MUCH_WORK), &c);
+        assert!(matches!(e, SolverError::TooMuchWork { .. }), "{e:?}");
     }
 
     #[test]

@@ -316,6 +316,17 @@ impl<S: DaeSystem> Ida<S> {
                 "dky derivative order k = {k} < 0"
             )));
         }
+        // IDAGetDky checks only the lower end and would silently extrapolate past tn; CVODE
+        // rejects both ends, and so do we, with the same round-off allowance SUNDIALS uses.
+        let s = self.stats();
+        let fuzz = 100.0 * f64::EPSILON * (s.current_time.abs() + s.last_step.abs());
+        if (t - s.current_time) * s.last_step.signum() > fuzz {
+            return Err(SolverError::bad_input(format!(
+                "dky(t = {t}) is past the integrator's current time {}; only interpolation \
+                 within the last step is allowed",
+                s.current_time
+            )));
+        }
         // SAFETY: live memory; the view points at `out` (length n) only during the call.
         let code = self
             .view
