@@ -1,6 +1,8 @@
-//! The `fairway` command-line tool.
+//! The `fairway` command-line tool (see `fairway --help`).
 #![forbid(unsafe_code)]
 
-fn main() {
-    println!("fairway");
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
 }

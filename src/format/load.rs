@@ -28,6 +28,8 @@ pub struct SimulationDefaults {
     pub rtol: Option<Located<f64>>,
     /// Absolute tolerance.
     pub atol: Option<Located<f64>>,
+    /// Absolute tolerance of particular unknowns.
+    pub atol_of: Vec<(Located<String>, f64)>,
     /// Solver name.
     pub solver: Option<Located<String>>,
     /// Output spacing.
@@ -91,7 +93,9 @@ impl Loader {
         let own = self.absorb(&mut state, &source, &schema, &mut stack)?;
         let root = match &schema.model {
             Some(m) => Some(located(&source, m)),
-            None if own.len() == 1 => Some(Located::new(own[0].clone(), Location::in_file(&source, 0))),
+            None if own.len() == 1 => {
+                Some(Located::new(own[0].clone(), Location::in_file(&source, 0)))
+            }
             None => None,
         };
         let simulation = match &schema.simulation {
@@ -109,11 +113,10 @@ impl Loader {
     fn parse_file(&self, path: &Path) -> Result<(Arc<SourceFile>, FileSchema), FormatError> {
         let text = self.read(path)?;
         let source = SourceFile::new(path, text);
-        let schema: FileSchema =
-            toml::from_str(source.text()).map_err(|e| FormatError::Toml {
-                loc: Location::in_file(&source, e.span().map_or(0, |s| s.start)),
-                message: e.message().trim().to_string(),
-            })?;
+        let schema: FileSchema = toml::from_str(source.text()).map_err(|e| FormatError::Toml {
+            loc: Location::in_file(&source, e.span().map_or(0, |s| s.start)),
+            message: e.message().trim().to_string(),
+        })?;
         Ok((source, schema))
     }
 
@@ -126,7 +129,11 @@ impl Loader {
         schema: &FileSchema,
         stack: &mut Vec<PathBuf>,
     ) -> Result<Vec<String>, FormatError> {
-        let dir = source.path().parent().map(Path::to_path_buf).unwrap_or_default();
+        let dir = source
+            .path()
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         for used in &schema.uses {
             let path = normalize(&dir.join(used.get_ref()));
             let loc = Location::in_file(source, used.span().start);
@@ -215,7 +222,10 @@ fn normalize(path: &Path) -> PathBuf {
 }
 
 fn located(source: &Arc<SourceFile>, s: &Spanned<String>) -> Located<String> {
-    Located::new(s.get_ref().clone(), Location::in_file(source, s.span().start))
+    Located::new(
+        s.get_ref().clone(),
+        Location::in_file(source, s.span().start),
+    )
 }
 
 /// The location of the first character inside a TOML string whose span (quotes included) is
@@ -425,6 +435,10 @@ fn simulation_defaults(
         t_end: v(&s.t_end)?,
         rtol: f(&s.rtol),
         atol: f(&s.atol),
+        atol_of: sorted_by_position(&s.atol_of)
+            .into_iter()
+            .map(|(k, v)| (located(source, k), *v.get_ref()))
+            .collect(),
         solver: s.solver.as_ref().map(|x| located(source, x)),
         output_interval: v(&s.output_interval)?,
         output_times: s

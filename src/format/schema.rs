@@ -42,6 +42,9 @@ pub struct SimulationSchema {
     pub rtol: Option<Spanned<f64>>,
     /// Absolute tolerance.
     pub atol: Option<Spanned<f64>>,
+    /// Absolute tolerance of particular unknowns, by name.
+    #[serde(default)]
+    pub atol_of: BTreeMap<Spanned<String>, Spanned<f64>>,
     /// `auto`, `ida`, `cvode-bdf` or `cvode-adams`.
     pub solver: Option<Spanned<String>>,
     /// Spacing of recorded output times.

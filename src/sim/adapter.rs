@@ -41,9 +41,21 @@ impl DaeSystem for DaeAdapter<'_> {
         self.model.n_y()
     }
 
-    fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]) -> Result<(), CallbackError> {
+    fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp, p: &i.p, modes: &i.modes };
+        let at = Point {
+            t,
+            y,
+            yp,
+            p: &i.p,
+            modes: &i.modes,
+        };
         self.model.residual(&mut i.ws, &at, out);
         finite(out)
     }
@@ -52,10 +64,24 @@ impl DaeSystem for DaeAdapter<'_> {
         true
     }
 
-    fn jacobian(&mut self, t: f64, cj: f64, y: &[f64], yp: &[f64], jac: &mut DenseMatMut<'_>) -> Result<(), CallbackError> {
+    fn jacobian(
+        &mut self,
+        t: f64,
+        cj: f64,
+        y: &[f64],
+        yp: &[f64],
+        jac: &mut DenseMatMut<'_>,
+    ) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp, p: &i.p, modes: &i.modes };
-        self.model.jacobian_dense(&mut i.ws, &at, cj, jac.as_col_major_mut());
+        let at = Point {
+            t,
+            y,
+            yp,
+            p: &i.p,
+            modes: &i.modes,
+        };
+        self.model
+            .jacobian_dense(&mut i.ws, &at, cj, jac.as_col_major_mut());
         finite(jac.as_col_major())
     }
 
@@ -63,9 +89,21 @@ impl DaeSystem for DaeAdapter<'_> {
         self.model.n_roots()
     }
 
-    fn roots(&mut self, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]) -> Result<(), CallbackError> {
+    fn roots(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp, p: &i.p, modes: &i.modes };
+        let at = Point {
+            t,
+            y,
+            yp,
+            p: &i.p,
+            modes: &i.modes,
+        };
         self.model.roots(&mut i.ws, &at, out);
         Ok(())
     }
@@ -86,7 +124,13 @@ impl OdeSystem for OdeAdapter<'_> {
 
     fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp: &[], p: &i.p, modes: &i.modes };
+        let at = Point {
+            t,
+            y,
+            yp: &[],
+            p: &i.p,
+            modes: &i.modes,
+        };
         self.model.rhs(&mut i.ws, &at, ydot);
         finite(ydot)
     }
@@ -95,10 +139,23 @@ impl OdeSystem for OdeAdapter<'_> {
         true
     }
 
-    fn jacobian(&mut self, t: f64, y: &[f64], _fy: &[f64], jac: &mut DenseMatMut<'_>) -> Result<(), CallbackError> {
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        _fy: &[f64],
+        jac: &mut DenseMatMut<'_>,
+    ) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp: &[], p: &i.p, modes: &i.modes };
-        self.model.jacobian_dense(&mut i.ws, &at, jac.as_col_major_mut());
+        let at = Point {
+            t,
+            y,
+            yp: &[],
+            p: &i.p,
+            modes: &i.modes,
+        };
+        self.model
+            .jacobian_dense(&mut i.ws, &at, jac.as_col_major_mut());
         finite(jac.as_col_major())
     }
 
@@ -108,7 +165,13 @@ impl OdeSystem for OdeAdapter<'_> {
 
     fn roots(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), CallbackError> {
         let i = &mut self.inputs;
-        let at = Point { t, y, yp: &[], p: &i.p, modes: &i.modes };
+        let at = Point {
+            t,
+            y,
+            yp: &[],
+            p: &i.p,
+            modes: &i.modes,
+        };
         self.model.roots(&mut i.ws, &at, out);
         Ok(())
     }
@@ -163,13 +226,25 @@ impl Integrator for Ida<DaeAdapter<'_>> {
     fn outputs(&mut self, yp: &[f64], out: &mut [f64]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point { t, y: &y, yp, p: &sys.inputs.p, modes: &sys.inputs.modes };
+        let at = Point {
+            t,
+            y: &y,
+            yp,
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
         sys.model.outputs(&mut sys.inputs.ws, &at, out);
     }
     fn conditions(&mut self, yp: &[f64], out: &mut [bool]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point { t, y: &y, yp, p: &sys.inputs.p, modes: &sys.inputs.modes };
+        let at = Point {
+            t,
+            y: &y,
+            yp,
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
         sys.model.conditions(&mut sys.inputs.ws, &at, out);
     }
 }
@@ -187,7 +262,13 @@ impl Integrator for Cvode<OdeAdapter<'_>> {
     fn derivative(&mut self, out: &mut [f64]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point { t, y: &y, yp: &[], p: &sys.inputs.p, modes: &sys.inputs.modes };
+        let at = Point {
+            t,
+            y: &y,
+            yp: &[],
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
         sys.model.rhs(&mut sys.inputs.ws, &at, out);
     }
     fn restart(&mut self, t: f64, y: &[f64], _t_next: f64) -> Result<(), SolverError> {
@@ -202,13 +283,25 @@ impl Integrator for Cvode<OdeAdapter<'_>> {
     fn outputs(&mut self, _yp: &[f64], out: &mut [f64]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point { t, y: &y, yp: &[], p: &sys.inputs.p, modes: &sys.inputs.modes };
+        let at = Point {
+            t,
+            y: &y,
+            yp: &[],
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
         sys.model.outputs(&mut sys.inputs.ws, &at, out);
     }
     fn conditions(&mut self, _yp: &[f64], out: &mut [bool]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point { t, y: &y, yp: &[], p: &sys.inputs.p, modes: &sys.inputs.modes };
+        let at = Point {
+            t,
+            y: &y,
+            yp: &[],
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
         sys.model.conditions(&mut sys.inputs.ws, &at, out);
     }
 }

@@ -54,8 +54,10 @@ pub struct SimOptions {
     pub t_end: f64,
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerance (same for every unknown).
+    /// Absolute tolerance (for every unknown not in `atol_of`).
     pub atol: f64,
+    /// Absolute tolerances of particular integrator unknowns, by name.
+    pub atol_of: Vec<(String, f64)>,
     /// Integrator.
     pub solver: SolverChoice,
     /// Recorded times.
@@ -75,6 +77,7 @@ impl Default for SimOptions {
             t_end: 1.0,
             rtol: 1e-6,
             atol: 1e-8,
+            atol_of: Vec::new(),
             solver: SolverChoice::Auto,
             output: OutputTimes::Interval(1.0 / 500.0),
             max_step: None,

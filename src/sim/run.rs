@@ -13,7 +13,11 @@ use super::result::{EventRecord, SimResult};
 use crate::eval::Point;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`]).
-pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<SimResult, SimError> {
+pub fn simulate(
+    model: &CompiledModel,
+    p: &[f64],
+    opts: &SimOptions,
+) -> Result<SimResult, SimError> {
     validate(model, p, opts)?;
     let y0 = model.start_values(p);
     for (name, &v) in model.y_names.iter().zip(&y0) {
@@ -43,7 +47,7 @@ pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<S
         .collect();
     let tol = Tolerances {
         rtol: opts.rtol,
-        atol: Atol::Scalar(opts.atol),
+        atol: absolute_tolerances(model, opts)?,
     };
     match choice {
         SolverChoice::Ida | SolverChoice::Auto => {
@@ -53,11 +57,20 @@ pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<S
                 ws: model.dae.workspace(),
             };
             let yp0 = vec![0.0; y0.len()];
-            let at = Point { t: opts.t_start, y: &y0, yp: &yp0, p, modes: &[] };
+            let at = Point {
+                t: opts.t_start,
+                y: &y0,
+                yp: &yp0,
+                p,
+                modes: &[],
+            };
             let mut modes = vec![false; model.dae.n_crossings()];
             model.dae.conditions(&mut inputs.ws, &at, &mut modes);
             inputs.modes = modes;
-            let sys = DaeAdapter { model: &model.dae, inputs };
+            let sys = DaeAdapter {
+                model: &model.dae,
+                inputs,
+            };
             let o = IdaOptions {
                 tol,
                 max_step: opts.max_step,
@@ -81,7 +94,13 @@ pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<S
                 modes: vec![false; ode.n_crossings()],
                 ws: ode.workspace(),
             };
-            let at = Point { t: opts.t_start, y: &y0, yp: &[], p, modes: &[] };
+            let at = Point {
+                t: opts.t_start,
+                y: &y0,
+                yp: &[],
+                p,
+                modes: &[],
+            };
             let mut modes = vec![false; ode.n_crossings()];
             ode.conditions(&mut inputs.ws, &at, &mut modes);
             inputs.modes = modes;
@@ -109,16 +128,29 @@ pub fn simulate(model: &CompiledModel, p: &[f64], opts: &SimOptions) -> Result<S
 fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
     let bad = |m: String| Err(SimError::Options(m));
     if p.len() != model.param_names.len() {
-        return bad(format!("{} parameter values for {} parameters", p.len(), model.param_names.len()));
+        return bad(format!(
+            "{} parameter values for {} parameters",
+            p.len(),
+            model.param_names.len()
+        ));
     }
     if let Some(k) = p.iter().position(|v| !v.is_finite()) {
-        return bad(format!("parameter `{}` is not finite ({})", model.param_names[k], p[k]));
+        return bad(format!(
+            "parameter `{}` is not finite ({})",
+            model.param_names[k], p[k]
+        ));
     }
     if !(o.t_start.is_finite() && o.t_end.is_finite() && o.t_end > o.t_start) {
-        return bad(format!("the stop time ({}) must be after the start time ({})", o.t_end, o.t_start));
+        return bad(format!(
+            "the stop time ({}) must be after the start time ({})",
+            o.t_end, o.t_start
+        ));
     }
     if !(o.rtol > 0.0 && o.rtol.is_finite() && o.atol > 0.0 && o.atol.is_finite()) {
-        return bad(format!("tolerances must be positive (rtol {}, atol {})", o.rtol, o.atol));
+        return bad(format!(
+            "tolerances must be positive (rtol {}, atol {})",
+            o.rtol, o.atol
+        ));
     }
     match &o.output {
         OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
@@ -132,6 +164,30 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
         _ => {}
     }
     Ok(())
+}
+
+/// A scalar tolerance, or a vector when some unknowns have their own.
+fn absolute_tolerances(model: &CompiledModel, o: &SimOptions) -> Result<Atol, SimError> {
+    if o.atol_of.is_empty() {
+        return Ok(Atol::Scalar(o.atol));
+    }
+    let mut v = vec![o.atol; model.y_names.len()];
+    for (name, tol) in &o.atol_of {
+        let Some(i) = model.y_names.iter().position(|n| n == name) else {
+            return Err(SimError::Options(format!(
+                "absolute tolerance given for `{name}`, which is not an integrator unknown of `{}` (unknowns: {})",
+                model.name,
+                model.y_names.join(", ")
+            )));
+        };
+        if !(*tol > 0.0 && tol.is_finite()) {
+            return Err(SimError::Options(format!(
+                "absolute tolerance of `{name}` must be positive ({tol})"
+            )));
+        }
+        v[i] = *tol;
+    }
+    Ok(Atol::Vector(v))
 }
 
 /// Output times strictly after the start, up to and including the stop time.
@@ -219,7 +275,10 @@ fn run_loop(
                     if which.get(k).copied().unwrap_or(0) == 0 {
                         continue;
                     }
-                    events.push(EventRecord { t, name: ev.name.clone() });
+                    events.push(EventRecord {
+                        t,
+                        name: ev.name.clone(),
+                    });
                     for &(slot, out) in &ev.reinit {
                         y[slot] = rec.outputs[out];
                         changed = true;

@@ -1,0 +1,91 @@
+//! The command line: argument definitions and dispatch. Errors get their context here
+//! (`anyhow`); the library below reports typed errors.
+
+mod check;
+mod output;
+mod simulate;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use fairway::format::Loader;
+
+/// Exit code for a model, simulation or file error.
+const EXIT_FAILURE: u8 = 1;
+/// Exit code for a bad command-line value (clap uses 2 for its own usage errors too).
+const EXIT_USAGE: u8 = 2;
+
+/// Fairway: equation-based modelling and simulation of DAE systems.
+#[derive(Debug, Parser)]
+#[command(name = "fairway", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate a model file (default: the built-in RLC circuit reference model).
+    Simulate(simulate::SimulateArgs),
+    /// Print the structure report of a model: counts before and after simplification, BLT
+    /// blocks, index verdict.
+    Check(check::CheckArgs),
+}
+
+/// A failure, classified for the exit code.
+pub enum Failure {
+    /// A bad value on the command line.
+    Usage(anyhow::Error),
+    /// Anything else.
+    Run(anyhow::Error),
+}
+
+impl<E: Into<anyhow::Error>> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::Run(e.into())
+    }
+}
+
+/// The model built into the binary, so `fairway simulate` works anywhere.
+pub const DEFAULT_MODEL: &str = "<built-in>/models/reference/rlc.toml";
+
+/// A loader that knows the built-in models.
+pub fn loader() -> Loader {
+    Loader::new()
+        .embed(
+            DEFAULT_MODEL,
+            include_str!("../../models/reference/rlc.toml"),
+        )
+        .embed(
+            "<built-in>/models/library/electrical.toml",
+            include_str!("../../models/library/electrical.toml"),
+        )
+}
+
+/// The model file to use: the one given, or the built-in default.
+fn model_path(given: &Option<PathBuf>) -> PathBuf {
+    given
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_MODEL))
+}
+
+/// Parses the arguments, runs the command and returns the process exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Check(a) => check::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_USAGE)
+        }
+        Err(Failure::Run(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_FAILURE)
+        }
+    }
+}

@@ -1,0 +1,213 @@
+//! `fairway simulate`.
+
+use std::path::PathBuf;
+
+use anyhow::{anyhow, Context};
+use clap::Args;
+use fairway::format::SimulationDefaults;
+use fairway::model::Value;
+use fairway::pipeline::compile_file;
+use fairway::sim::{simulate, CompiledModel, OutputTimes, SimOptions, SolverChoice};
+use fairway::units::{quantity_in, Dimension};
+
+use super::output::{csv, summary, write_atomic};
+use super::{loader, model_path, Failure};
+
+/// Arguments of `fairway simulate`. Quantities accept units (`2s`, `10 ms`); a bare number
+/// means SI.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Model file (TOML). Default: the built-in RLC circuit.
+    model: Option<PathBuf>,
+    /// Component type to simulate (default: the file's `model` key).
+    #[arg(long = "model")]
+    root: Option<String>,
+    /// Start time (default: the file's, else 0).
+    #[arg(long)]
+    t_start: Option<String>,
+    /// Stop time (default: the file's, else 1 s).
+    #[arg(long)]
+    t_end: Option<String>,
+    /// Relative tolerance (default: the file's, else 1e-6).
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Absolute tolerance (default: the file's, else 1e-8).
+    #[arg(long)]
+    atol: Option<f64>,
+    /// Output times, comma separated (default: the file's, else 500 intervals).
+    #[arg(long, value_delimiter = ',')]
+    times: Option<Vec<String>>,
+    /// Output interval.
+    #[arg(long, conflicts_with = "times")]
+    interval: Option<String>,
+    /// Integrator: auto, ida, cvode-bdf, cvode-adams.
+    #[arg(long)]
+    solver: Option<String>,
+    /// Largest integrator step.
+    #[arg(long)]
+    max_step: Option<String>,
+    /// Set a parameter: `--set R.R=100ohm` (repeatable; dependent parameters follow).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Write the trajectory to this CSV file (header `time,<variables>`).
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Print a JSON summary (final values, events, statistics) to stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+fn usage(e: anyhow::Error) -> Failure {
+    Failure::Usage(e)
+}
+
+/// A quantity from the command line (`what` names the option) or the model file.
+fn quantity(text: &str, dim: &Dimension, what: &str) -> Result<f64, Failure> {
+    let v = quantity_in(text, dim).map_err(|e| usage(anyhow!("{what}: {e}")))?;
+    if !v.is_finite() {
+        return Err(usage(anyhow!("{what}: `{text}` is not finite")));
+    }
+    Ok(v)
+}
+
+fn file_value(v: &Value, dim: &Dimension, what: &str) -> Result<f64, Failure> {
+    match v {
+        Value::Number(x) => Ok(*x),
+        Value::Text(t) => {
+            quantity_in(&t.text, dim).map_err(|e| Failure::Run(anyhow!("{}: {what}: {e}", t.loc)))
+        }
+    }
+}
+
+/// Combines the model file's `[simulation]` defaults with the command line.
+fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failure> {
+    let mut o = SimOptions::default();
+    let time = Dimension::TIME;
+    if let Some(v) = &d.t_start {
+        o.t_start = file_value(v, &time, "t_start")?;
+    }
+    if let Some(v) = &d.t_end {
+        o.t_end = file_value(v, &time, "t_end")?;
+    }
+    if let Some(t) = &a.t_start {
+        o.t_start = quantity(t, &time, "--t-start")?;
+    }
+    if let Some(t) = &a.t_end {
+        o.t_end = quantity(t, &time, "--t-end")?;
+    }
+    o.rtol = a
+        .rtol
+        .or(d.rtol.as_ref().map(|r| r.value))
+        .unwrap_or(o.rtol);
+    o.atol = a
+        .atol
+        .or(d.atol.as_ref().map(|r| r.value))
+        .unwrap_or(o.atol);
+    o.output = OutputTimes::Interval((o.t_end - o.t_start) / 500.0);
+    if let Some(v) = &d.output_interval {
+        o.output = OutputTimes::Interval(file_value(v, &time, "output_interval")?);
+    }
+    if let Some(ts) = &d.output_times {
+        let ts: Result<Vec<f64>, Failure> = ts
+            .iter()
+            .map(|v| file_value(v, &time, "output_times"))
+            .collect();
+        o.output = OutputTimes::Times(ts?);
+    }
+    if let Some(i) = &a.interval {
+        o.output = OutputTimes::Interval(quantity(i, &time, "--interval")?);
+    }
+    if let Some(ts) = &a.times {
+        let ts: Result<Vec<f64>, Failure> =
+            ts.iter().map(|t| quantity(t, &time, "--times")).collect();
+        o.output = OutputTimes::Times(ts?);
+    }
+    if let Some(v) = &d.max_step {
+        o.max_step = Some(file_value(v, &time, "max_step")?);
+    }
+    if let Some(m) = &a.max_step {
+        o.max_step = Some(quantity(m, &time, "--max-step")?);
+    }
+    if let Some(s) = &d.solver {
+        o.solver = SolverChoice::parse(&s.value).ok_or_else(|| {
+            Failure::Run(anyhow!(
+                "{}: unknown solver `{}` (auto, ida, cvode-bdf, cvode-adams)",
+                s.loc,
+                s.value
+            ))
+        })?;
+    }
+    if let Some(s) = &a.solver {
+        o.solver = SolverChoice::parse(s).ok_or_else(|| {
+            usage(anyhow!(
+                "--solver: unknown solver `{s}` (auto, ida, cvode-bdf, cvode-adams)"
+            ))
+        })?;
+    }
+    Ok(o)
+}
+
+/// Parses `--set NAME=VALUE` against the model's parameters.
+fn overrides(model: &CompiledModel, sets: &[String]) -> Result<Vec<(usize, f64)>, Failure> {
+    let mut out = Vec::new();
+    for s in sets {
+        let (name, value) = s
+            .split_once('=')
+            .ok_or_else(|| usage(anyhow!("--set `{s}`: expected NAME=VALUE")))?;
+        let name = name.trim();
+        let k = model.param_index(name).ok_or_else(|| {
+            let close = model
+                .param_names
+                .iter()
+                .filter(|n| n.ends_with(name) || name.ends_with(n.as_str()))
+                .cloned()
+                .collect::<Vec<_>>();
+            usage(anyhow!(
+                "--set: model `{}` has no parameter `{name}`{}",
+                model.name,
+                if close.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (did you mean {}?)", close.join(", "))
+                }
+            ))
+        })?;
+        let (unit, dim) = &model.param_units[k];
+        let v = quantity(value.trim(), dim, &format!("--set {name} (unit {unit})"))?;
+        out.push((k, v));
+    }
+    Ok(out)
+}
+
+/// Runs `fairway simulate`.
+pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
+    let path = model_path(&a.model);
+    let (file, model) = compile_file(&loader(), &path, a.root.as_deref())?;
+    let opts = options(a, &file.simulation)?;
+    let p = model.parameters_with(&overrides(&model, &a.set)?);
+    let result = simulate(&model, &p, &opts)?;
+    if let Some(out) = &a.output {
+        write_atomic(out, csv(&result).as_bytes())?;
+    }
+    if a.json {
+        let s = serde_json::to_string_pretty(&summary(&model, &result))
+            .context("cannot print the summary")?;
+        println!("{s}");
+    } else {
+        println!(
+            "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events",
+            model.name,
+            result.solver,
+            result.times.last().copied().unwrap_or(opts.t_start),
+            result.stats.steps,
+            result.stats.residual_evals,
+            result.events.len()
+        );
+        if let Some(row) = result.rows.last() {
+            for (n, v) in result.names.iter().zip(row) {
+                println!("  {n} = {v}");
+            }
+        }
+    }
+    Ok(())
+}
