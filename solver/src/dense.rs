@@ -4,7 +4,8 @@
 ///
 /// Both IDA (`idaLsSetup`) and CVODE (`cvLsSetup`) call `SUNMatZero` on the matrix before every
 /// Jacobian call when the linear solver is direct, as ours is, so a Jacobian only has to write its
-/// non-zeros; the test `jacobian_matrix_arrives_zeroed` pins this for the SUNDIALS we link.
+/// non-zeros; the tests `ida_robertson::reproduces_the_published_example_output` and
+/// `cvode::jacobian_matrix_arrives_zeroed` pin this for the SUNDIALS we link.
 #[derive(Debug)]
 pub struct DenseMatMut<'a> {
     /// Column-major storage: entry `(i, j)` at `data[j * nrows + i]`; length `nrows * ncols`.

@@ -36,6 +36,7 @@
 //! codes to errors), `validate`; the integrators `ida` and `cvode`.
 #![warn(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
 
 mod callback;
 mod context;

@@ -96,6 +96,11 @@ pub enum Method {
 }
 
 /// Options of [`crate::Ida`]. `None` means "SUNDIALS' default".
+///
+/// `IdaOptions::default()` is `rtol = 1e-6`, `atol = 1e-8` (see [`Tolerances::default`] for why),
+/// the dense linear solver (Fairway's reduced systems are small and dense enough that LU beats
+/// anything iterative), and SUNDIALS' own defaults for everything else, which are tuned on a wide
+/// range of problems and are what its published examples use.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct IdaOptions {
     /// Error tolerances (default: see [`Tolerances::default`]).
@@ -118,6 +123,9 @@ pub struct IdaOptions {
 }
 
 /// Options of [`crate::Cvode`]; the fields mean the same as in [`IdaOptions`].
+///
+/// `CvodeOptions::default()` is BDF with the same tolerances and reasons as
+/// [`IdaOptions::default`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CvodeOptions {
     /// BDF (stiff, default) or Adams (non-stiff).

@@ -267,3 +267,61 @@ fn stop_time_is_honoured_then_cleared() {
     );
     assert!((cv.y()[0] - (-2.0f64).exp()).abs() < 1e-8);
 }
+
+/// The oscillator with its Jacobian [[0, 1], [-w^2, 0]], checking what CVODE hands over.
+struct OscillatorJac {
+    w: f64,
+    calls: usize,
+    dirty_on_entry: bool,
+}
+
+impl OdeSystem for OscillatorJac {
+    fn len(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), CallbackError> {
+        ydot[0] = y[1];
+        ydot[1] = -self.w * self.w * y[0];
+        Ok(())
+    }
+    fn has_jacobian(&self) -> bool {
+        true
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        fy: &[f64],
+        j: &mut DenseMatMut<'_>,
+    ) -> Result<(), CallbackError> {
+        self.calls += 1;
+        self.dirty_on_entry |= j.as_col_major().iter().any(|&v| v != 0.0);
+        // fy really is f(t, y).
+        assert!((fy[0] - y[1]).abs() < 1e-12 && (fy[1] + self.w * self.w * y[0]).abs() < 1e-9);
+        j.set(0, 1, 1.0);
+        j.set(1, 0, -self.w * self.w);
+        Ok(())
+    }
+}
+
+#[test]
+fn jacobian_matrix_arrives_zeroed() {
+    let sys = OscillatorJac {
+        w: 3.0,
+        calls: 0,
+        dirty_on_entry: false,
+    };
+    let mut cv = Cvode::new(sys, 0.0, &[1.0, 0.0], &tight(Method::Bdf)).unwrap();
+    cv.solve(5.0, Mode::Normal).unwrap();
+    assert!((cv.y()[0] - 15.0f64.cos()).abs() < 1e-6, "{:?}", cv.y());
+    let s = cv.stats();
+    assert_eq!(cv.system().calls as u64, s.jacobian_evals);
+    assert!(
+        s.jacobian_evals > 1 && s.jacobian_residual_evals == 0,
+        "{s:?}"
+    );
+    assert!(
+        !cv.system().dirty_on_entry,
+        "CVODE did not zero the matrix before the Jacobian call"
+    );
+}

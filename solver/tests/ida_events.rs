@@ -69,6 +69,43 @@ fn calc_ic_repairs_inconsistent_algebraic_values_and_derivatives() {
     assert!((ida.y()[0] - e).abs() < 1e-6 && (ida.y()[1] - 2.0 * e).abs() < 1e-6);
 }
 
+/// An algebraic equation without a real solution: y0' = -y0, 0 = y1^2 + 1.
+struct Impossible;
+
+impl DaeSystem for Impossible {
+    fn len(&self) -> usize {
+        2
+    }
+    fn residual(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        r[0] = yp[0] + y[0];
+        r[1] = y[1] * y[1] + 1.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn calc_ic_without_a_consistent_point_gives_initial_condition_failed() {
+    let mut ida = Ida::new(Impossible, 0.0, &[1.0, 0.5], &[0.0, 0.0], &tight()).unwrap();
+    ida.set_differential(&[true, false]).unwrap();
+    match ida.calc_ic(0.1) {
+        Err(fairway_solver::SolverError::InitialConditionFailed { code, t, message }) => {
+            assert!(code < 0);
+            assert_eq!(t, 0.0);
+            assert!(
+                message.contains("IDACalcIC"),
+                "SUNDIALS message captured: {message}"
+            );
+        }
+        other => panic!("expected InitialConditionFailed, got {other:?}"),
+    }
+}
+
 #[test]
 fn dky_matches_the_analytic_solution_inside_the_last_step() {
     let mut ida = Ida::new(DecayPair, 0.0, &[1.0, 2.0], &[-1.0, 0.0], &tight()).unwrap();

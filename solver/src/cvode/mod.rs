@@ -15,7 +15,7 @@ use crate::callback::UserData;
 use crate::context::{alloc_error, Context, DenseSolver, NVec, NVecView, UserBox};
 use crate::error::{Callback, SolverError};
 use crate::flags::{cvode_kind, to_error, FailContext, Kind};
-use crate::options::{Atol, CommonOptions, CvodeOptions, Method};
+use crate::options::{Atol, CommonOptions, CvodeOptions, LinearSolver, Method};
 use crate::outcome::{Mode, StepOutcome};
 use crate::stats::{count, Stats};
 use crate::system::OdeSystem;
@@ -92,7 +92,9 @@ impl<S: OdeSystem> Cvode<S> {
         let ctx = Context::new()?;
         let y = NVec::from_slice(&ctx, y0)?;
         let view = NVecView::new(&ctx, n)?;
-        let linsys = DenseSolver::new(&ctx, &y)?;
+        let linsys = match opts.linear_solver {
+            LinearSolver::Dense => DenseSolver::new(&ctx, &y)?,
+        };
         let ud = UserBox::new(UserData::new(system, n, nroots));
         let lmm = match opts.method {
             Method::Bdf => sys::CV_BDF,
@@ -126,29 +128,36 @@ impl<S: OdeSystem> Cvode<S> {
     ) -> Result<(), SolverError> {
         let mem = self.mem();
         let ud = self.ud.as_c_ptr();
-        // SAFETY (all calls below): `mem` is a live CVODE memory; `ud` points to the UserData<S> our
+        // Invariants for every FFI call in `configure`: `mem` is a live CVODE memory; `ud` points to the UserData<S> our
         // callbacks expect and lives as long as `mem`; vectors and the linear solver are live.
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code =
             unsafe { sys::CVodeSetErrHandlerFn(mem, Some(crate::callback::err_handler::<S>), ud) };
         self.check("CVodeSetErrHandlerFn", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe { sys::CVodeInit(mem, Some(callbacks::rhs::<S>), t0, self.y.raw()) };
         self.check("CVodeInit", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe { sys::CVodeSetUserData(mem, ud) };
         self.check("CVodeSetUserData", code)?;
         let code = match &opts.tol.atol {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             Atol::Scalar(a) => unsafe { sys::CVodeSStolerances(mem, opts.tol.rtol, *a) },
             Atol::Vector(v) => {
                 // CVodeSVtolerances copies the vector, so a temporary is enough.
                 let atol = NVec::from_slice(&self._ctx, v)?;
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
                 unsafe { sys::CVodeSVtolerances(mem, opts.tol.rtol, atol.raw()) }
             }
         };
         self.check("CVodeSStolerances", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe {
             sys::CVodeSetLinearSolver(mem, self.linsys.linear_solver(), self.linsys.matrix())
         };
         self.check("CVodeSetLinearSolver", code)?;
         if has_jacobian {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeSetJacFn(mem, Some(callbacks::jacobian::<S>)) };
             self.check("CVodeSetJacFn", code)?;
         }
@@ -156,14 +165,17 @@ impl<S: OdeSystem> Cvode<S> {
             self.set_max_step(h)?;
         }
         if let Some(m) = opts.max_num_steps {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeSetMaxNumSteps(mem, m as c_long) };
             self.check("CVodeSetMaxNumSteps", code)?;
         }
         if let Some(q) = opts.max_order {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeSetMaxOrd(mem, q) };
             self.check("CVodeSetMaxOrd", code)?;
         }
         if let Some(h) = opts.init_step {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeSetInitStep(mem, h) };
             self.check("CVodeSetInitStep", code)?;
         }
@@ -173,15 +185,18 @@ impl<S: OdeSystem> Cvode<S> {
         if nroots > 0 {
             let m = c_int::try_from(nroots)
                 .map_err(|_| SolverError::bad_input(format!("{nroots} root functions")))?;
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeRootInit(mem, m, Some(callbacks::roots::<S>)) };
             self.check("CVodeRootInit", code)?;
             if let Some(dirs) = &opts.root_directions {
                 // CVodeSetRootDirection copies the array; the mutable pointer is an API artefact.
                 let mut dirs: Vec<c_int> = dirs.clone();
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
                 let code = unsafe { sys::CVodeSetRootDirection(mem, dirs.as_mut_ptr()) };
                 self.check("CVodeSetRootDirection", code)?;
             }
             // Roots that are zero at t0 are handled by CVODE; its warning about them is noise.
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::CVodeSetNoInactiveRootWarn(mem) };
             self.check("CVodeSetNoInactiveRootWarn", code)?;
         }

@@ -15,7 +15,7 @@ use crate::callback::UserData;
 use crate::context::{alloc_error, Context, DenseSolver, NVec, NVecView, UserBox};
 use crate::error::{Callback, SolverError};
 use crate::flags::{ida_kind, to_error, FailContext, Kind};
-use crate::options::{Atol, CommonOptions, IdaOptions};
+use crate::options::{Atol, CommonOptions, IdaOptions, LinearSolver};
 use crate::outcome::{Mode, StepOutcome};
 use crate::stats::{count, Stats};
 use crate::system::DaeSystem;
@@ -96,7 +96,9 @@ impl<S: DaeSystem> Ida<S> {
         let y = NVec::from_slice(&ctx, y0)?;
         let yp = NVec::from_slice(&ctx, yp0)?;
         let view = NVecView::new(&ctx, n)?;
-        let linsys = DenseSolver::new(&ctx, &y)?;
+        let linsys = match opts.linear_solver {
+            LinearSolver::Dense => DenseSolver::new(&ctx, &y)?,
+        };
         let ud = UserBox::new(UserData::new(system, n, nroots));
         // SAFETY: `ctx` is live; IDACreate returns null on allocation failure.
         let mem = NonNull::new(unsafe { sys::IDACreate(ctx.raw()) })
@@ -128,11 +130,13 @@ impl<S: DaeSystem> Ida<S> {
     ) -> Result<(), SolverError> {
         let mem = self.mem();
         let ud = self.ud.as_c_ptr();
-        // SAFETY (all calls below): `mem` is a live IDA memory; `ud` points to the UserData<S> our
+        // Invariants for every FFI call in `configure`: `mem` is a live IDA memory; `ud` points to the UserData<S> our
         // callbacks expect and lives as long as `mem`; vectors and the linear solver are live.
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code =
             unsafe { sys::IDASetErrHandlerFn(mem, Some(crate::callback::err_handler::<S>), ud) };
         self.check("IDASetErrHandlerFn", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe {
             sys::IDAInit(
                 mem,
@@ -143,22 +147,27 @@ impl<S: DaeSystem> Ida<S> {
             )
         };
         self.check("IDAInit", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe { sys::IDASetUserData(mem, ud) };
         self.check("IDASetUserData", code)?;
         let code = match &opts.tol.atol {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             Atol::Scalar(a) => unsafe { sys::IDASStolerances(mem, opts.tol.rtol, *a) },
             Atol::Vector(v) => {
                 // IDASVtolerances copies the vector, so a temporary is enough.
                 let atol = NVec::from_slice(&self._ctx, v)?;
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
                 unsafe { sys::IDASVtolerances(mem, opts.tol.rtol, atol.raw()) }
             }
         };
         self.check("IDASStolerances", code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe {
             sys::IDASetLinearSolver(mem, self.linsys.linear_solver(), self.linsys.matrix())
         };
         self.check("IDASetLinearSolver", code)?;
         if has_jacobian {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDASetJacFn(mem, Some(callbacks::jacobian::<S>)) };
             self.check("IDASetJacFn", code)?;
         }
@@ -166,14 +175,17 @@ impl<S: DaeSystem> Ida<S> {
             self.set_max_step(h)?;
         }
         if let Some(m) = opts.max_num_steps {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDASetMaxNumSteps(mem, m as c_long) };
             self.check("IDASetMaxNumSteps", code)?;
         }
         if let Some(q) = opts.max_order {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDASetMaxOrd(mem, q) };
             self.check("IDASetMaxOrd", code)?;
         }
         if let Some(h) = opts.init_step {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDASetInitStep(mem, h) };
             self.check("IDASetInitStep", code)?;
         }
@@ -183,15 +195,18 @@ impl<S: DaeSystem> Ida<S> {
         if nroots > 0 {
             let m = c_int::try_from(nroots)
                 .map_err(|_| SolverError::bad_input(format!("{nroots} root functions")))?;
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDARootInit(mem, m, Some(callbacks::roots::<S>)) };
             self.check("IDARootInit", code)?;
             if let Some(dirs) = &opts.root_directions {
                 // IDASetRootDirection copies the array; the mutable pointer is an API artefact.
                 let mut dirs: Vec<c_int> = dirs.clone();
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
                 let code = unsafe { sys::IDASetRootDirection(mem, dirs.as_mut_ptr()) };
                 self.check("IDASetRootDirection", code)?;
             }
             // Roots that are zero at t0 are handled by IDA; its warning about them is noise.
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { sys::IDASetNoInactiveRootWarn(mem) };
             self.check("IDASetNoInactiveRootWarn", code)?;
         }
