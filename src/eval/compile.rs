@@ -213,9 +213,9 @@ fn binary(arena: &ExprArena, op: BinaryOp, a: ExprId, b: ExprId, slot: &[Slot]) 
         BinaryOp::Div => Instr::Div(sa, sb),
         // Same case split as `expr::arena::pow`, decided once here instead of per call.
         BinaryOp::Pow => match arena.as_const(b) {
-            Some(n) if n == 2.0 => Instr::Square(sa),
+            Some(2.0) => Instr::Square(sa),
             // `powi(3)` computes `x * (x * x)`, which equals `(x * x) * x` exactly.
-            Some(n) if n == 3.0 => Instr::Cube(sa),
+            Some(3.0) => Instr::Cube(sa),
             Some(n) if n.fract() == 0.0 && n.abs() <= 16.0 => Instr::PowI(sa, n as i32),
             _ => Instr::Pow(sa, sb),
         },

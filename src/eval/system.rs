@@ -30,8 +30,6 @@ pub struct Workspace {
     roots: Vec<f64>,
     outputs: Vec<f64>,
     conds: Vec<f64>,
-    /// Jacobian values in pattern order, for the dense fill.
-    values: Vec<f64>,
 }
 
 /// Everything compiled from one spec.
@@ -47,6 +45,8 @@ pub(crate) struct System {
     jac_y: Vec<Slot>,
     /// Slot of `∂F/∂yp` per pattern entry (empty for an ODE).
     jac_yp: Vec<Slot>,
+    /// Position of each pattern entry in the dense column-major matrix: `col * n_y + row`.
+    dense_index: Vec<u32>,
     roots: Tape,
     pub n_user_roots: usize,
     outputs: Tape,
@@ -98,6 +98,12 @@ impl System {
         } else {
             Vec::new()
         };
+        let dense_index = plan
+            .pattern
+            .iter()
+            .map(|&(r, c)| u32::try_from(c as usize * n_y + r as usize))
+            .collect::<Result<Vec<u32>, _>>()
+            .map_err(|_| EvalError::TooLarge { slots: n_y * n_y })?;
         Ok(Self {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             n_y,
@@ -107,6 +113,7 @@ impl System {
             pattern: plan.pattern,
             jac_y,
             jac_yp,
+            dense_index,
             roots: compile(arena, &all_roots, Ifs::Direct)?,
             n_user_roots: user_roots.len(),
             outputs: compile(arena, outputs, Ifs::Held(&conditions))?,
@@ -139,7 +146,6 @@ impl System {
             roots: self.roots.new_regs(),
             outputs: self.outputs.new_regs(),
             conds: self.conds.new_regs(),
-            values: vec![0.0; self.pattern.len()],
         }
     }
 
@@ -187,11 +193,8 @@ impl System {
 
     /// Values aligned with the pattern: `∂F/∂y + cj·∂F/∂yp` (or `∂f/∂y` for an ODE).
     pub fn jacobian(&self, ws: &mut Workspace, at: &Point, cj: f64, values: &mut [f64]) {
-        self.check(ws);
         assert_eq!(values.len(), self.pattern.len(), "jacobian buffer length");
-        let regs = &mut ws.jac;
-        self.jac.load(regs, at);
-        self.jac.run(regs, at.modes);
+        let regs = self.run_jacobian(ws, at);
         if self.jac_yp.is_empty() {
             for (v, &a) in values.iter_mut().zip(&self.jac_y) {
                 *v = regs[a as usize];
@@ -203,20 +206,34 @@ impl System {
         }
     }
 
-    /// Dense column-major `n_y × n_y` fill.
+    /// Dense column-major `n_y × n_y` fill, written straight from the registers.
     pub fn jacobian_dense(&self, ws: &mut Workspace, at: &Point, cj: f64, out: &mut [f64]) {
         assert_eq!(
             out.len(),
             self.n_y * self.n_y,
             "dense jacobian buffer length"
         );
-        let mut values = std::mem::take(&mut ws.values);
-        self.jacobian(ws, at, cj, &mut values);
+        let regs = self.run_jacobian(ws, at);
         out.fill(0.0);
-        for (&(r, c), &v) in self.pattern.iter().zip(&values) {
-            out[c as usize * self.n_y + r as usize] = v;
+        if self.jac_yp.is_empty() {
+            for (&d, &a) in self.dense_index.iter().zip(&self.jac_y) {
+                out[d as usize] = regs[a as usize];
+            }
+        } else {
+            let entries = self.dense_index.iter().zip(&self.jac_y).zip(&self.jac_yp);
+            for ((&d, &a), &b) in entries {
+                out[d as usize] = regs[a as usize] + cj * regs[b as usize];
+            }
         }
-        ws.values = values;
+    }
+
+    /// Runs the Jacobian tape and returns its registers.
+    fn run_jacobian<'w>(&self, ws: &'w mut Workspace, at: &Point) -> &'w [f64] {
+        self.check(ws);
+        let regs = &mut ws.jac;
+        self.jac.load(regs, at);
+        self.jac.run(regs, at.modes);
+        regs
     }
 
     pub fn stats(&self) -> TapeStats {
