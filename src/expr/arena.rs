@@ -636,19 +636,20 @@ impl ExprArena {
 
     /// Every node reachable from `roots`, in increasing id order (children before parents).
     pub fn reachable(&self, roots: &[ExprId]) -> Vec<ExprId> {
-        let mut seen = vec![false; self.nodes.len()];
+        // Cost proportional to the reachable sub-DAG, not to the arena: flattening and reduction
+        // call this once per equation of models whose arena holds every equation.
+        let mut seen: std::collections::HashSet<ExprId> = std::collections::HashSet::new();
         let mut stack: Vec<ExprId> = roots.to_vec();
+        let mut out = Vec::new();
         while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut seen[id.index()], true) {
+            if !seen.insert(id) {
                 continue;
             }
+            out.push(id);
             stack.extend(self.node(id).children());
         }
-        seen.iter()
-            .enumerate()
-            .filter(|(_, &s)| s)
-            .map(|(i, _)| ExprId(i as u32))
-            .collect()
+        out.sort_unstable();
+        out
     }
 
     /// The distinct symbols `id` depends on, sorted.

@@ -72,8 +72,10 @@ pub enum FlattenError {
         message: String,
     },
     /// An equation whose two sides (or two terms) have different dimensions.
-    #[error("{loc}: dimension mismatch in {context}: {left} vs {right} (in `{term}`)")]
+    #[error("{loc}: dimension mismatch in {context}: {detail} (in `{term}`)")]
     Dimension {
+        /// What disagrees, in words.
+        detail: String,
         /// Where the equation is.
         loc: Location,
         /// The equation.

@@ -312,6 +312,7 @@ impl SymbolDims {
     ) -> Result<(), FlattenError> {
         units::check_equation(arena, lhs, rhs, &|s| self.of(s)).map_err(|e| {
             FlattenError::Dimension {
+                detail: e.to_string(),
                 loc: loc.clone(),
                 context: context.to_string(),
                 left: e.left.to_string(),
@@ -386,6 +387,7 @@ fn read_value(
         }),
         Ok(_) => Ok(expr),
         Err(e) => Err(FlattenError::Dimension {
+            detail: e.to_string(),
             loc: text.loc.clone(),
             context: context.to_string(),
             left: e.left.to_string(),

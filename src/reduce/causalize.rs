@@ -154,11 +154,24 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         IndexVerdict::IndexOne { blocks, .. } => blocks,
         IndexVerdict::Singular(d) => {
             let n_unknowns = reps.len();
+            // The diagnosis is made on whole variables (a state and its derivative are one
+            // unknown), so name them without der().
             let mut under: Vec<NamedVar> = d
                 .underdetermined_vars
                 .iter()
-                .map(|&c| named_var(c))
+                .map(|&c| {
+                    let mut v = named_var(c);
+                    if let Some(base) = v
+                        .name
+                        .strip_prefix("der(")
+                        .and_then(|n| n.strip_suffix(')'))
+                    {
+                        v.name = base.to_string();
+                    }
+                    v
+                })
                 .collect();
+            under.sort_by(|a, b| a.name.cmp(&b.name));
             // Report each variable once, by its own name (not der(x) and x).
             under.dedup_by(|a, b| a.name == b.name);
             return Err(ReduceError::Singular {
@@ -372,7 +385,11 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         var_values,
         param_names,
         param_values: flat.params.iter().map(|p| p.value).collect(),
-        param_units: flat.params.iter().map(|p| (p.unit.clone(), p.dim)).collect(),
+        param_units: flat
+            .params
+            .iter()
+            .map(|p| (p.unit.clone(), p.dim))
+            .collect(),
         events,
         report,
     })

@@ -54,9 +54,10 @@ pub enum ReduceError {
         "model `{model}` is structurally singular: {n_equations} equations for {n_unknowns} unknowns\
          {}{}",
         if .underdetermined.is_empty() { String::new() } else {
-            format!("\n  under-determined: no equation left for{}", Listing(.underdetermined)) },
+            format!("\n  under-determined: {} unknown(s) lack an equation; the missing equation(s) must determine one of{}",
+                .n_unknowns.saturating_sub(*.n_equations).max(1), Listing(.underdetermined)) },
         if .overdetermined.is_empty() { String::new() } else {
-            format!("\n  over-determined: these equations have no unknown left to determine{}", Listing(.overdetermined)) }
+            format!("\n  over-determined: these equations leave no unknown for one of them (remove one, or check for a redundant connection){}", Listing(.overdetermined)) }
     )]
     Singular {
         /// Model name.
