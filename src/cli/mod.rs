@@ -27,7 +27,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Simulate a model file (default: the built-in RLC circuit reference model).
-    Simulate(simulate::SimulateArgs),
+    Simulate(Box<simulate::SimulateArgs>),
     /// Print the structure report of a model: counts before and after simplification, BLT
     /// blocks, index verdict.
     Check(check::CheckArgs),

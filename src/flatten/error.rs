@@ -80,10 +80,6 @@ pub enum FlattenError {
         loc: Location,
         /// The equation.
         context: String,
-        /// One dimension.
-        left: String,
-        /// The other.
-        right: String,
         /// The subexpression where they meet.
         term: String,
     },
@@ -114,7 +110,7 @@ pub enum FlattenError {
         context: String,
     },
     /// A modification of something the sub-component does not have.
-    #[error("{loc}: `{name}` is not a {what} of `{instance}` ({type_name}){}", hint(.suggestion))]
+    #[error("{loc}: `{name}` is not a {what} of {instance}{}", hint(.suggestion))]
     BadModification {
         /// Where.
         loc: Location,
@@ -122,10 +118,8 @@ pub enum FlattenError {
         name: String,
         /// `parameter` or `variable`.
         what: &'static str,
-        /// The instance.
+        /// The instance and its type (`arm (Segment)`).
         instance: String,
-        /// Its type.
-        type_name: String,
         /// The closest name it has.
         suggestion: Option<String>,
     },

@@ -384,8 +384,7 @@ fn check_modifications(
                 loc: m.loc.clone(),
                 name: m.name.clone(),
                 what,
-                instance: scope.prefix.trim_end_matches('.').to_string(),
-                type_name: def.name.clone(),
+                instance: format!("`{}` ({})", scope.prefix.trim_end_matches('.'), def.name),
                 suggestion: suggest(&m.name, candidates),
             });
         }

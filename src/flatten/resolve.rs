@@ -315,8 +315,6 @@ impl SymbolDims {
                 detail: e.to_string(),
                 loc: loc.clone(),
                 context: context.to_string(),
-                left: e.left.to_string(),
-                right: e.right.to_string(),
                 term: display::to_text(arena, e.node, &|s| symbol_name(decls, s)),
             }
         })
@@ -390,8 +388,6 @@ fn read_value(
             detail: e.to_string(),
             loc: text.loc.clone(),
             context: context.to_string(),
-            left: e.left.to_string(),
-            right: e.right.to_string(),
             term: text.text.clone(),
         }),
     }

@@ -156,10 +156,10 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
         OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
             return bad(format!("output interval must be positive ({dt})"));
         }
-        OutputTimes::Times(ts) => {
-            if ts.windows(2).any(|w| w[1] < w[0]) || ts.iter().any(|t| !t.is_finite()) {
-                return bad("output times must be finite and ascending".into());
-            }
+        OutputTimes::Times(ts)
+            if ts.windows(2).any(|w| w[1] < w[0]) || ts.iter().any(|t| !t.is_finite()) =>
+        {
+            return bad("output times must be finite and ascending".into());
         }
         _ => {}
     }
