@@ -1,6 +1,6 @@
 //! The instruction set and its interpreter.
 //!
-//! A [`Tape`] runs in three stages over one flat register file (`&mut [f64]`), laid out as
+//! A [`Tape`] runs in four stages over one flat register file (`&mut [f64]`), laid out as
 //! `[constants | inputs | temporaries]`:
 //!
 //! 1. constants were copied into their slots once, when the workspace was made;
@@ -9,9 +9,10 @@
 //!    slot `first_temp + k`, so an instruction stores only its operands (12 bytes + tag);
 //! 4. the caller reads results from [`Tape::results`] slots.
 //!
-//! Nothing here allocates. Operand indices are checked against the register file when the tape
-//! is built, so the indexing in the loop never fails; its bounds checks remain (the crate forbids
-//! `unsafe`) but are well predicted.
+//! Nothing here allocates. The compiler only emits operands that name constants, inputs or
+//! earlier temporaries, so the indexing in the loop never fails; its bounds checks remain (the
+//! crate forbids `unsafe`) but are always-taken branches. Superinstructions (see `compile`) cut
+//! the dispatch count, which is what the interpreter's cost is made of.
 
 use crate::expr::UnaryOp;
 
