@@ -103,6 +103,11 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         .atol
         .or(d.atol.as_ref().map(|r| r.value))
         .unwrap_or(o.atol);
+    o.atol_of = d
+        .atol_of
+        .iter()
+        .map(|(name, tol)| (name.value.clone(), *tol))
+        .collect();
     o.output = OutputTimes::Interval((o.t_end - o.t_start) / 500.0);
     if let Some(v) = &d.output_interval {
         o.output = OutputTimes::Interval(file_value(v, &time, "output_interval")?);
