@@ -26,9 +26,9 @@ fn build() -> (ExprArena, DaeSpec) {
     let x: Vec<ExprId> = (0..N as u32).map(|i| a.var(i)).collect();
     let v: Vec<ExprId> = (0..N as u32).map(|i| a.var(N as u32 + i)).collect();
     let mut residuals = Vec::with_capacity(2 * N);
-    for i in 0..N {
+    for (i, &vi) in v.iter().enumerate() {
         let dx = a.der(i as u32);
-        residuals.push(a.sub(dx, v[i]));
+        residuals.push(a.sub(dx, vi));
     }
     for i in 0..N {
         let xl = if i > 0 { x[i - 1] } else { zero };
