@@ -141,6 +141,16 @@ pub enum FlattenError {
         /// The instance.
         instance: String,
     },
+    /// A redeclaration of an instance the model does not have.
+    #[error("{loc}: cannot redeclare `{path}`: `{root}` has no such sub-component instance")]
+    BadRedeclare {
+        /// Where it was asked for.
+        loc: Location,
+        /// The instance path.
+        path: String,
+        /// The top-level type.
+        root: String,
+    },
     /// The model names no component to simulate.
     #[error("no model to simulate: add `model = \"Name\"` to the file or pass --model (defined: {})", .available.join(", "))]
     NoRoot {

@@ -105,6 +105,7 @@ pub fn declare(
     library: &Library,
     root: &str,
     loc: &Location,
+    redeclare: &[Redeclare],
 ) -> Result<Declarations, FlattenError> {
     let mut b = Builder {
         expander: Expander::new(library),
@@ -112,13 +113,38 @@ pub fn declare(
             root: root.to_string(),
             ..Declarations::default()
         },
+        redeclare: redeclare
+            .iter()
+            .map(|r| (r.path.clone(), (r.clone(), false)))
+            .collect(),
     };
     let scope = Scope {
         prefix: String::new(),
         describe: root.to_string(),
     };
     b.instance(&scope, root, loc, Vec::new(), Vec::new())?;
+    if let Some((r, _)) = b.redeclare.values().find(|(_, used)| !used) {
+        return Err(FlattenError::BadRedeclare {
+            loc: r.loc.clone(),
+            path: r.path.clone(),
+            root: root.to_string(),
+        });
+    }
     Ok(b.out)
+}
+
+/// Replaces the type of one sub-component instance (Modelica's `redeclare`): the instance at
+/// dotted `path` below the top level gets component type `type_name` instead of the declared
+/// one, keeping its parameter and start modifications. Used to swap models that share an
+/// interface, such as aerodynamic coefficient sets.
+#[derive(Clone, Debug)]
+pub struct Redeclare {
+    /// Dotted instance path (`ball`, `golfer.club`).
+    pub path: String,
+    /// The component type to use.
+    pub type_name: String,
+    /// Where the redeclaration was asked for.
+    pub loc: Location,
 }
 
 /// A modification with the scope its value is written in.
@@ -132,6 +158,8 @@ struct ScopedMod {
 struct Builder<'a> {
     expander: Expander<'a>,
     out: Declarations,
+    /// Redeclared instance paths, and whether each was found.
+    redeclare: HashMap<String, (Redeclare, bool)>,
 }
 
 impl Builder<'_> {
@@ -259,9 +287,17 @@ impl Builder<'_> {
             self.out.connectors.insert(path, inst);
         }
         for sub in &def.components {
+            let path = format!("{}{}", scope.prefix, sub.name);
+            let (type_name, type_loc) = match self.redeclare.get_mut(&path) {
+                Some((r, used)) => {
+                    *used = true;
+                    (r.type_name.clone(), r.loc.clone())
+                }
+                None => (sub.type_name.value.clone(), sub.type_name.loc.clone()),
+            };
             let sub_scope = Scope {
-                prefix: format!("{}{}.", scope.prefix, sub.name),
-                describe: format!("{}{} ({})", scope.prefix, sub.name, sub.type_name.value),
+                prefix: format!("{path}."),
+                describe: format!("{path} ({type_name})"),
             };
             self.out
                 .names
@@ -293,7 +329,7 @@ impl Builder<'_> {
             };
             let pm = pass(&param_mods, &sub.parameters);
             let sm = pass(&start_mods, &sub.starts);
-            self.instance(&sub_scope, &sub.type_name.value, &sub.type_name.loc, pm, sm)?;
+            self.instance(&sub_scope, &type_name, &type_loc, pm, sm)?;
         }
         for eq in &def.equations {
             self.out.equations.push((scope.clone(), eq.clone()));

@@ -17,6 +17,7 @@ use crate::model::{Library, Location};
 use crate::units::Dimension;
 
 pub use error::FlattenError;
+pub use instantiate::Redeclare;
 
 /// Whether a variable belongs to a connector, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -162,6 +163,16 @@ pub fn flatten(
     root: &str,
     root_loc: &Location,
 ) -> Result<FlatModel, FlattenError> {
-    let decls = instantiate::declare(library, root, root_loc)?;
+    flatten_with(library, root, root_loc, &[])
+}
+
+/// Flattens `root` with some sub-component instances given other types.
+pub fn flatten_with(
+    library: &Library,
+    root: &str,
+    root_loc: &Location,
+    redeclare: &[Redeclare],
+) -> Result<FlatModel, FlattenError> {
+    let decls = instantiate::declare(library, root, root_loc, redeclare)?;
     resolve::resolve(decls)
 }
