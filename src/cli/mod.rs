@@ -70,6 +70,22 @@ fn model_path(given: &Option<PathBuf>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(DEFAULT_MODEL))
 }
 
+/// Parses `INSTANCE=TYPE` redeclarations from the command line.
+fn redeclarations(args: &[String]) -> Result<Vec<fairway::flatten::Redeclare>, Failure> {
+    args.iter()
+        .map(|a| {
+            let (path, ty) = a.split_once('=').ok_or_else(|| {
+                Failure::Usage(anyhow::anyhow!("--redeclare `{a}`: expected INSTANCE=TYPE"))
+            })?;
+            Ok(fairway::flatten::Redeclare {
+                path: path.trim().to_string(),
+                type_name: ty.trim().to_string(),
+                loc: fairway::model::Location::builtin("--redeclare"),
+            })
+        })
+        .collect()
+}
+
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -6,12 +6,12 @@ use anyhow::{anyhow, Context};
 use clap::Args;
 use fairway::format::SimulationDefaults;
 use fairway::model::Value;
-use fairway::pipeline::compile_file;
+use fairway::pipeline::{compile_file_with, CompileOptions};
 use fairway::sim::{simulate, CompiledModel, OutputTimes, SimOptions, SolverChoice};
 use fairway::units::{quantity_in, Dimension};
 
 use super::output::{csv, summary, write_atomic};
-use super::{loader, model_path, Failure};
+use super::{loader, model_path, redeclarations, Failure};
 
 /// Arguments of `fairway simulate`. Quantities accept units (`2s`, `10 ms`); a bare number
 /// means SI.
@@ -46,6 +46,10 @@ pub struct SimulateArgs {
     /// Largest integrator step.
     #[arg(long)]
     max_step: Option<String>,
+    /// Give a sub-component instance another component type: `--redeclare ball=GolfBallLyu2018`
+    /// (repeatable).
+    #[arg(long = "redeclare", value_name = "INSTANCE=TYPE")]
+    redeclare: Vec<String>,
     /// Set a parameter: `--set R.R=100ohm` (repeatable; dependent parameters follow).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
@@ -187,7 +191,11 @@ fn overrides(model: &CompiledModel, sets: &[String]) -> Result<Vec<(usize, f64)>
 /// Runs `fairway simulate`.
 pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     let path = model_path(&a.model);
-    let (file, model) = compile_file(&loader(), &path, a.root.as_deref())?;
+    let opts = CompileOptions {
+        root: a.root.clone(),
+        redeclare: redeclarations(&a.redeclare)?,
+    };
+    let (file, model) = compile_file_with(&loader(), &path, &opts)?;
     let opts = options(a, &file.simulation)?;
     let p = model.parameters_with(&overrides(&model, &a.set)?);
     let result = simulate(&model, &p, &opts)?;
