@@ -208,7 +208,13 @@ impl ComponentDef {
     }
 
     /// Adds a variable with an optional start value written as text.
-    pub fn variable(mut self, name: &str, unit: &str, start: Option<&str>, description: &str) -> Self {
+    pub fn variable(
+        mut self,
+        name: &str,
+        unit: &str,
+        start: Option<&str>,
+        description: &str,
+    ) -> Self {
         self.variables.push(VarDecl {
             name: name.to_string(),
             unit: unit.to_string(),
@@ -224,6 +230,101 @@ impl ComponentDef {
     pub fn equation(mut self, text: &str) -> Self {
         let t = Text::builtin(text, &self.name);
         self.equations.push(t);
+        self
+    }
+
+    /// Adds a connector of type `type_name`.
+    pub fn connector(mut self, name: &str, type_name: &str) -> Self {
+        let loc = Location::builtin(&self.name);
+        self.connectors.push(ConnectorUse {
+            name: name.to_string(),
+            type_name: Located::new(type_name.to_string(), loc.clone()),
+            loc,
+        });
+        self
+    }
+
+    /// Adds a sub-component of type `type_name` with parameter values (`("R", "10 ohm")`).
+    pub fn component(mut self, name: &str, type_name: &str, parameters: &[(&str, &str)]) -> Self {
+        let loc = Location::builtin(&self.name);
+        let what = self.name.clone();
+        self.components.push(SubComponent {
+            name: name.to_string(),
+            type_name: Located::new(type_name.to_string(), loc.clone()),
+            parameters: parameters
+                .iter()
+                .map(|(n, v)| Modification {
+                    name: Located::new((*n).to_string(), loc.clone()),
+                    value: Value::Text(Text::builtin(v, &what)),
+                })
+                .collect(),
+            starts: Vec::new(),
+            loc,
+        });
+        self
+    }
+
+    /// Adds the start value of a sub-component's variable (`("capacitor", "v", "1 V")`).
+    pub fn start(mut self, component: &str, var: &str, value: &str) -> Self {
+        let loc = Location::builtin(&self.name);
+        let what = self.name.clone();
+        if let Some(c) = self.components.iter_mut().find(|c| c.name == component) {
+            c.starts.push(Modification {
+                name: Located::new(var.to_string(), loc),
+                value: Value::Text(Text::builtin(value, &what)),
+            });
+        }
+        self
+    }
+
+    /// Adds a connection set.
+    pub fn connect(mut self, ends: &[&str]) -> Self {
+        let loc = Location::builtin(&self.name);
+        self.connections.push(Connection {
+            ends: ends
+                .iter()
+                .map(|e| Located::new((*e).to_string(), loc.clone()))
+                .collect(),
+            loc,
+        });
+        self
+    }
+}
+
+impl ConnectorDef {
+    /// An empty connector type defined in Rust.
+    pub fn new(name: &str, description: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            description: description.to_string(),
+            potentials: Vec::new(),
+            flows: Vec::new(),
+            loc: Location::builtin(name),
+        }
+    }
+
+    fn var(&self, name: &str, unit: &str) -> VarDecl {
+        VarDecl {
+            name: name.to_string(),
+            unit: unit.to_string(),
+            start: None,
+            fixed: None,
+            description: String::new(),
+            loc: Location::builtin(&self.name),
+        }
+    }
+
+    /// Adds a potential (across) variable.
+    pub fn potential(mut self, name: &str, unit: &str) -> Self {
+        let v = self.var(name, unit);
+        self.potentials.push(v);
+        self
+    }
+
+    /// Adds a flow (through) variable, positive into the component.
+    pub fn flow(mut self, name: &str, unit: &str) -> Self {
+        let v = self.var(name, unit);
+        self.flows.push(v);
         self
     }
 }
