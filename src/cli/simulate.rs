@@ -23,16 +23,16 @@ pub struct SimulateArgs {
     #[arg(long = "model")]
     root: Option<String>,
     /// Start time (default: the file's, else 0).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     t_start: Option<String>,
     /// Stop time (default: the file's, else 1 s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     t_end: Option<String>,
     /// Relative tolerance (default: the file's, else 1e-6).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rtol: Option<f64>,
     /// Absolute tolerance (default: the file's, else 1e-8).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
     /// Output times, comma separated (default: the file's, else 500 intervals).
     #[arg(long, value_delimiter = ',')]
@@ -152,6 +152,25 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
                 "--solver: unknown solver `{s}` (auto, ida, cvode-bdf, cvode-adams)"
             ))
         })?;
+    }
+    // Command-line values the simulator would reject are usage errors (exit 2), not run errors.
+    // (Quantities from the command line are finite, so `<=` covers every bad pair.)
+    if (a.t_start.is_some() || a.t_end.is_some()) && o.t_end <= o.t_start {
+        let what = if a.t_end.is_some() {
+            "--t-end"
+        } else {
+            "--t-start"
+        };
+        return Err(usage(anyhow!(
+            "{what}: the stop time ({} s) must be after the start time ({} s)",
+            o.t_end,
+            o.t_start
+        )));
+    }
+    for (what, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
+        if let Some(v) = v.filter(|v| *v <= 0.0 || !v.is_finite()) {
+            return Err(usage(anyhow!("{what}: must be positive and finite ({v})")));
+        }
     }
     Ok(o)
 }
