@@ -38,6 +38,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         r.largest_block
     );
     println!("  solved symbolically:   {}", r.solved);
+    println!("  tearing variables:     {}", r.torn);
     println!(
         "  to the integrator:     {} residuals ({} states, {} algebraic)",
         r.residuals, sys.n_states, r.algebraic
@@ -48,7 +49,13 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     );
     println!("blocks in solve order:");
     for (i, b) in r.blocks.iter().enumerate() {
-        let how = if b.solved { "solved" } else { "residual" };
+        let how = if b.solved {
+            "solved".to_string()
+        } else if b.tearing.len() < b.unknowns.len() {
+            format!("torn: {} left to the integrator", b.tearing.join(", "))
+        } else {
+            "residual".to_string()
+        };
         println!(
             "  {:>3}. [{how}] {} <- {}",
             i + 1,

@@ -9,7 +9,7 @@ use super::{BlockReport, ReduceOptions, ReducedEvent, ReducedSystem, StructureRe
 use crate::expr::solve::solve_linear;
 use crate::expr::{ExprArena, ExprId, Symbol};
 use crate::flatten::FlatModel;
-use crate::structure::{try_classify, EqIdx, Incidence, IndexVerdict, VarIdx};
+use crate::structure::{tear, try_classify, EqIdx, Incidence, IndexVerdict, VarIdx};
 
 /// Columns of the incidence graph: one per representative variable, plus one per state
 /// derivative.
@@ -212,21 +212,28 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         }
         let unknowns: Vec<Symbol> = b.vars.iter().map(|c| cols.symbol[c.index()]).collect();
         let mut solved = false;
+        let mut torn: Vec<Symbol> = unknowns.clone();
         if opts.solve_explicit && b.is_scalar() {
-            if let Some(sol) = solve_linear(&mut flat.arena, block_res[0], unknowns[0]) {
-                let coef_syms = flat.arena.symbols(sol.coefficient);
-                let safe = coef_syms.iter().all(|s| matches!(s, Symbol::Param(_)))
-                    && flat
-                        .arena
-                        .as_const(sol.coefficient)
-                        .is_none_or(|c| c != 0.0);
-                if safe {
-                    solution.insert(unknowns[0], sol.value);
-                    solved = true;
+            if let Some(value) = explicit_solution(&mut flat.arena, block_res[0], unknowns[0]) {
+                solution.insert(unknowns[0], value);
+                solved = true;
+                torn.clear();
+            }
+        } else if opts.solve_explicit {
+            // An algebraic loop: tear it, solve what follows from the tearing variables, keep
+            // the leftover equations as residuals in the tearing variables only.
+            let t = tear_block(&mut flat.arena, &block_res, &unknowns, &mut solution);
+            solved = t.residuals.is_empty();
+            kept_eqs.extend(t.residuals);
+            torn = t.tearing_vars;
+            for u in &torn {
+                if let Symbol::Var(v) = u {
+                    kept_algebraic.push(*v);
                 }
             }
+            report.torn += torn.len();
         }
-        if !solved {
+        if !solved && !(opts.solve_explicit && !b.is_scalar()) {
             kept_eqs.extend(&block_res);
             for u in &unknowns {
                 if let Symbol::Var(v) = u {
@@ -243,6 +250,7 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
             equations: b.eqs.iter().map(|&e| named_eq(e).describe).collect(),
             unknowns: unknowns.iter().map(pretty).collect(),
             solved,
+            tearing: torn.iter().map(pretty).collect(),
         });
         report.largest_block = report.largest_block.max(b.len());
     }
@@ -393,6 +401,94 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         events,
         report,
     })
+}
+
+/// `e = 0` solved for `u`, if it is linear in `u` with a coefficient that cannot vanish during a
+/// simulation (a non-zero constant, or an expression of parameters only). State-dependent
+/// coefficients (`cos(q)·a = …`) are left to the iterative solver, which copes with them passing
+/// through zero.
+fn explicit_solution(arena: &mut ExprArena, e: ExprId, u: Symbol) -> Option<ExprId> {
+    let sol = solve_linear(arena, e, u)?;
+    let params_only = arena
+        .symbols(sol.coefficient)
+        .iter()
+        .all(|s| matches!(s, Symbol::Param(_)));
+    let nonzero = arena.as_const(sol.coefficient).is_none_or(|c| c != 0.0);
+    (params_only && nonzero).then_some(sol.value)
+}
+
+/// What tearing leaves of a block.
+struct TornBlock {
+    /// Residuals in the tearing variables (solutions substituted).
+    residuals: Vec<ExprId>,
+    /// The tearing variables.
+    tearing_vars: Vec<Symbol>,
+}
+
+/// Tears a block (see `structure::tearing`): assigned unknowns go into `solution`, already
+/// expressed in the tearing variables and earlier knowns.
+fn tear_block(
+    arena: &mut ExprArena,
+    residuals: &[ExprId],
+    unknowns: &[Symbol],
+    solution: &mut HashMap<Symbol, ExprId>,
+) -> TornBlock {
+    let cols: Vec<VarIdx> = (0..unknowns.len() as u32).map(VarIdx).collect();
+    let eqs: Vec<EqIdx> = (0..residuals.len() as u32).map(EqIdx).collect();
+    let col_of: HashMap<Symbol, VarIdx> =
+        unknowns.iter().copied().zip(cols.iter().copied()).collect();
+    let vars_of: Vec<Vec<VarIdx>> = residuals
+        .iter()
+        .map(|&r| {
+            arena
+                .symbols(r)
+                .into_iter()
+                .filter_map(|s| col_of.get(&s).copied())
+                .collect()
+        })
+        .collect();
+    // Every explicit solution the tearing may use, computed once.
+    let mut solutions: HashMap<(EqIdx, VarIdx), ExprId> = HashMap::new();
+    for (i, vs) in vars_of.iter().enumerate() {
+        for &c in vs {
+            if let Some(value) = explicit_solution(arena, residuals[i], unknowns[c.index()]) {
+                solutions.insert((EqIdx(i as u32), c), value);
+            }
+        }
+    }
+    let t = tear(&eqs, &cols, &vars_of, &|e, v| {
+        solutions.contains_key(&(e, v))
+    });
+    for &(e, c) in &t.assignments {
+        let value = solutions[&(e, c)];
+        let value = arena.substitute(value, &mut |s| solution.get(&s).copied());
+        solution.insert(unknowns[c.index()], value);
+    }
+    let mut torn = TornBlock {
+        residuals: t
+            .residuals
+            .iter()
+            .map(|e| arena.substitute(residuals[e.index()], &mut |s| solution.get(&s).copied()))
+            .collect(),
+        tearing_vars: t.tearing_vars.iter().map(|c| unknowns[c.index()]).collect(),
+    };
+    // A loop torn down to one unknown whose residual is linear in it (every linear network) is
+    // solved outright; the assigned unknowns are then re-expressed without the tearing variable.
+    if let ([r], [u]) = (torn.residuals.as_slice(), torn.tearing_vars.as_slice()) {
+        let (r, u) = (*r, *u);
+        if let Some(value) = explicit_solution(arena, r, u) {
+            for &(_, c) in &t.assignments {
+                let a = unknowns[c.index()];
+                let e = solution[&a];
+                let e = arena.substitute(e, &mut |s| (s == u).then_some(value));
+                solution.insert(a, e);
+            }
+            solution.insert(u, value);
+            torn.residuals.clear();
+            torn.tearing_vars.clear();
+        }
+    }
+    torn
 }
 
 /// Replaces aliases by their representatives in `e`.

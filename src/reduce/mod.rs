@@ -60,6 +60,9 @@ pub struct BlockReport {
     pub unknowns: Vec<String>,
     /// Whether the block was solved symbolically (otherwise its equations are residuals).
     pub solved: bool,
+    /// For an algebraic loop: the tearing variables left to the integrator (empty when solved,
+    /// all unknowns when tearing is off).
+    pub tearing: Vec<String>,
 }
 
 /// Counts and decisions of the simplification, for `fairway check`.
@@ -81,6 +84,8 @@ pub struct StructureReport {
     pub blocks: Vec<BlockReport>,
     /// Unknowns solved symbolically.
     pub solved: usize,
+    /// Tearing variables of algebraic loops (unknowns of loops that stay iterative).
+    pub torn: usize,
     /// Algebraic unknowns left to the integrator.
     pub algebraic: usize,
     /// Residual equations reaching the integrator.

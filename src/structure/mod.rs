@@ -28,6 +28,7 @@ pub mod diagnose;
 pub mod incidence;
 pub mod matching;
 pub mod pantelides;
+pub mod tearing;
 
 pub use blt::{blt, Block};
 pub use chain::DerivativeChain;
@@ -36,6 +37,7 @@ pub use diagnose::{diagnose, Diagnosis};
 pub use incidence::Incidence;
 pub use matching::{maximum_matching, Matching};
 pub use pantelides::{pantelides, PantelidesResult};
+pub use tearing::{tear, Tearing};
 
 #[cfg(test)]
 mod index_tests;
