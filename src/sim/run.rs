@@ -296,7 +296,13 @@ fn run_loop(
                         changed = true;
                     }
                 }
-                if stop {
+                // Output times the event landed on are covered by its own rows, and the
+                // integrator must restart towards a later time (IDA's calc_ic and CVODE's stop
+                // time both refuse the current one).
+                while next < times.len() && times[next] <= t {
+                    next += 1;
+                }
+                if stop || next == times.len() {
                     if changed {
                         integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
                         rec.record(integ);
