@@ -73,7 +73,9 @@ pub fn reduce_file_with(
             .into())
         }
     };
-    let flat = flatten_with(&file.library, &name, &loc, &opts.redeclare)?;
+    let mut library = file.library.clone();
+    crate::library::add_builtins(&mut library);
+    let flat = flatten_with(&library, &name, &loc, &opts.redeclare)?;
     let opts = ReduceOptions {
         solve_explicit: file.simulation.solve_explicit.unwrap_or(true),
     };
