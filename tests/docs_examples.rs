@@ -11,6 +11,7 @@
 //!   - `# args: ...` extra command-line arguments (split at whitespace);
 //!   - `# expect: VAR = VALUE +- TOL`: the final value of `VAR`;
 //!   - `# expect-event: NAME at T +- TOL`: an event `NAME` happened at `T`;
+//!   - `# check: TEXT`: the report of `fairway check NAME.toml` contains `TEXT`;
 //!   - `# error: TEXT`: the run fails with exit code 1 and its message contains `TEXT` (may
 //!     be repeated: every `TEXT` must appear).
 //! - anything else is a fragment: it must still be valid TOML.
@@ -61,6 +62,7 @@ struct Expectations {
     finals: Vec<(String, f64, f64)>,
     events: Vec<(String, f64, f64)>,
     errors: Vec<String>,
+    check: Vec<String>,
 }
 
 /// What a block is.
@@ -109,6 +111,8 @@ fn classify(block: &Block) -> Result<Kind, String> {
                 .ok_or_else(|| format!("`{line}`: expected `expect-event: NAME at T +- TOL`"))?;
             let (t, tol) = value_and_tolerance(rest)?;
             e.events.push((ev.trim().to_string(), t, tol));
+        } else if let Some(x) = line.strip_prefix("check:") {
+            e.check.push(x.trim().to_string());
         } else if let Some(x) = line.strip_prefix("error:") {
             e.errors.push(x.trim().to_string());
         }
@@ -125,6 +129,26 @@ fn classify(block: &Block) -> Result<Kind, String> {
 
 /// Runs one example in `dir`; returns what went wrong, if anything.
 fn run_example(dir: &Path, name: &str, e: &Expectations) -> Result<(), String> {
+    if !e.check.is_empty() {
+        let out = Command::new(env!("CARGO_BIN_EXE_fairway"))
+            .current_dir(dir)
+            .arg("check")
+            .arg(format!("{name}.toml"))
+            .output()
+            .map_err(|err| format!("cannot run fairway: {err}"))?;
+        let report = String::from_utf8_lossy(&out.stdout);
+        if !out.status.success() {
+            return Err(format!(
+                "fairway check failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        if let Some(want) = e.check.iter().find(|w| !report.contains(w.as_str())) {
+            return Err(format!(
+                "the check report does not contain `{want}`:\n{report}"
+            ));
+        }
+    }
     let out = Command::new(env!("CARGO_BIN_EXE_fairway"))
         .current_dir(dir)
         .arg("simulate")
