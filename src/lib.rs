@@ -11,6 +11,7 @@ pub mod eval;
 pub mod expr;
 pub mod flatten;
 pub mod format;
+pub mod golf;
 pub mod library;
 pub mod model;
 pub mod pipeline;

@@ -1,0 +1,379 @@
+//! Ball flight as a Rust function: launch state and air in, carry and landing out.
+//!
+//! [`FlightModel::new`] compiles `models/golf/flight.toml` (built into the binary) once, with the
+//! chosen aerodynamic model swapped in for the `ball` instance; every [`FlightModel::fly`] then
+//! only writes the launch and air into the parameter vector and integrates (CVODE BDF, stopped
+//! by the landing event). The model is immutable and `Send + Sync`, so one instance can serve
+//! many threads.
+//!
+//! Carry is the point-to-point distance from launch to landing, as the paper defines it ("the
+//! point-to-point distance the golf ball travels in the air"), measured in the horizontal plane
+//! at the landing height (with the default landing height equal to the launch height this is
+//! the straight-line distance).
+
+use std::path::Path;
+
+use thiserror::Error;
+
+pub use super::launch::{Air, Launch, LogProfile};
+use crate::flatten::Redeclare;
+use crate::format::Loader;
+use crate::model::{Location, Value};
+use crate::pipeline::{compile_file_with, CompileOptions};
+use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
+use crate::units::{quantity_in, Dimension};
+
+/// Path under which the flight model is built in.
+pub const FLIGHT_MODEL: &str = "<built-in>/models/golf/flight.toml";
+
+/// A loader that knows the flight model and the aero and atmosphere libraries it uses.
+pub fn flight_loader() -> Loader {
+    Loader::new()
+        .embed(FLIGHT_MODEL, include_str!("../../models/golf/flight.toml"))
+        .embed(
+            "<built-in>/models/library/aero.toml",
+            include_str!("../../models/library/aero.toml"),
+        )
+        .embed(
+            "<built-in>/models/library/atmosphere.toml",
+            include_str!("../../models/library/atmosphere.toml"),
+        )
+}
+
+/// Which published (or fitted) coefficient set the ball uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AeroModel {
+    /// Smits & Smith (1994): C_D(S, Re), C_L = 0.54 S^0.4, speed-proportional spin decay.
+    SmitsSmith1994,
+    /// Lyu et al. (2018): C_D(Re) with a switch at 32 m/s, C_L(S) quadratic, 4 %/s decay.
+    Lyu2018,
+    /// The smooth form fitted to TrackMan PGA Tour averages (docs/components/aero.md).
+    Calibrated,
+}
+
+impl AeroModel {
+    /// Every model, in a fixed order (for tables and benchmarks).
+    pub const ALL: [AeroModel; 3] = [Self::SmitsSmith1994, Self::Lyu2018, Self::Calibrated];
+
+    /// The component type in models/library/aero.toml.
+    pub fn type_name(self) -> &'static str {
+        match self {
+            Self::SmitsSmith1994 => "GolfBallSmitsSmith1994",
+            Self::Lyu2018 => "GolfBallLyu2018",
+            Self::Calibrated => "GolfBallCalibrated",
+        }
+    }
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::SmitsSmith1994 => "smits-smith",
+            Self::Lyu2018 => "lyu",
+            Self::Calibrated => "calibrated",
+        }
+    }
+
+    /// Parses a command-line name (`calibrated`, `smits-smith`, `lyu`) or a type name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|m| s.eq_ignore_ascii_case(m.name()) || s == m.type_name())
+    }
+}
+
+/// Why a flight could not be computed.
+#[derive(Debug, Error)]
+pub enum FlightError {
+    /// The built-in model did not compile (a bug in the model files).
+    #[error("flight model: {0}")]
+    Compile(#[from] crate::pipeline::Error),
+    /// The integrator failed.
+    #[error("flight simulation: {0}")]
+    Simulate(#[from] SimError),
+    /// The ball was still in the air at the stop time.
+    #[error("the ball did not land within {t_end} s")]
+    NoLanding {
+        /// The stop time, s.
+        t_end: f64,
+    },
+    /// A physically meaningless input (negative speed, NaN, humidity outside [0, 1], ...).
+    #[error("bad flight input: {what}")]
+    BadInput {
+        /// What is wrong, with the value.
+        what: String,
+    },
+}
+
+/// What one flight gives. Lengths in m, times in s, angles in degrees where the name says so.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlightResult {
+    /// Point-to-point carry in the horizontal plane, m.
+    pub carry_m: f64,
+    /// Carry component along the target line (+x), m.
+    pub carry_along_m: f64,
+    /// Carry component across the target line, m, positive to the LEFT.
+    pub lateral_m: f64,
+    /// Apex height of the ball centre above the ground, m (at the apex event, exact).
+    pub apex_m: f64,
+    /// Time of the apex, s.
+    pub apex_time_s: f64,
+    /// Time from launch to landing, s.
+    pub flight_time_s: f64,
+    /// Ground-frame speed at landing, m/s.
+    pub landing_speed_mps: f64,
+    /// Descent angle below the horizontal at landing, degrees.
+    pub landing_angle_deg: f64,
+    /// Spin rate |omega| at landing, rpm.
+    pub landing_spin_rpm: f64,
+    /// Ball-centre position at landing, m.
+    pub landing_position: [f64; 3],
+}
+
+impl FlightResult {
+    /// Carry in yards (1 yd = 0.9144 m exactly, International Yard and Pound Agreement, 1959).
+    pub fn carry_yd(&self) -> f64 {
+        self.carry_m / 0.9144
+    }
+}
+
+/// Parameter indices of the launch and air inputs.
+#[derive(Clone, Debug)]
+struct Slots {
+    position: [usize; 3],
+    velocity: [usize; 3],
+    spin: [usize; 3],
+    temperature: usize,
+    pressure: usize,
+    humidity: usize,
+    wind: [usize; 3],
+    log_profile: usize,
+    h_ref: usize,
+    roughness: usize,
+}
+
+/// Column indices of the ball state in the recorded variables.
+#[derive(Clone, Debug)]
+struct Columns {
+    position: [usize; 3],
+    velocity: [usize; 3],
+    spin: [usize; 3],
+}
+
+/// The compiled flight model. Compile once, fly many times.
+#[derive(Clone, Debug)]
+pub struct FlightModel {
+    aero: AeroModel,
+    model: CompiledModel,
+    slots: Slots,
+    columns: Columns,
+    options: SimOptions,
+}
+
+impl FlightModel {
+    /// Compiles the built-in flight model with `aero` as the ball's coefficient model.
+    pub fn new(aero: AeroModel) -> Result<Self, FlightError> {
+        let opts = CompileOptions {
+            root: None,
+            redeclare: vec![Redeclare {
+                path: "ball".into(),
+                type_name: aero.type_name().into(),
+                loc: Location::builtin("aero"),
+            }],
+        };
+        let (file, model) = compile_file_with(&flight_loader(), Path::new(FLIGHT_MODEL), &opts)?;
+        let sim = &file.simulation;
+        let mut options = SimOptions {
+            output: OutputTimes::Times(Vec::new()),
+            ..SimOptions::default()
+        };
+        options.rtol = sim.rtol.as_ref().map_or(options.rtol, |r| r.value);
+        options.atol = sim.atol.as_ref().map_or(options.atol, |a| a.value);
+        options.t_end = match &sim.t_end {
+            Some(Value::Number(t)) => *t,
+            Some(Value::Text(t)) => quantity_in(&t.text, &Dimension::TIME)
+                .map_err(|e| internal(format!("t_end `{}`: {e}", t.text)))?,
+            None => 30.0,
+        };
+        if let Some(s) = &sim.solver {
+            options.solver = crate::sim::SolverChoice::parse(&s.value)
+                .ok_or_else(|| internal(format!("unknown solver `{}`", s.value)))?;
+        }
+        let p = |n: &str| {
+            model
+                .param_index(n)
+                .ok_or_else(|| internal(format!("no parameter `{n}`")))
+        };
+        let v = |n: &str| {
+            model
+                .var_index(n)
+                .ok_or_else(|| internal(format!("no variable `{n}`")))
+        };
+        let slots = Slots {
+            position: [p("x0")?, p("y0")?, p("z0")?],
+            velocity: [p("vx0")?, p("vy0")?, p("vz0")?],
+            spin: [p("wx0")?, p("wy0")?, p("wz0")?],
+            temperature: p("air.T")?,
+            pressure: p("air.p")?,
+            humidity: p("air.RH")?,
+            wind: [p("air.wind_x")?, p("air.wind_y")?, p("air.wind_z")?],
+            log_profile: p("air.log_profile")?,
+            h_ref: p("air.h_ref")?,
+            roughness: p("air.z0")?,
+        };
+        let columns = Columns {
+            position: [v("ball.x")?, v("ball.y")?, v("ball.z")?],
+            velocity: [v("ball.vx")?, v("ball.vy")?, v("ball.vz")?],
+            spin: [v("ball.wx")?, v("ball.wy")?, v("ball.wz")?],
+        };
+        Ok(Self {
+            aero,
+            model,
+            slots,
+            columns,
+            options,
+        })
+    }
+
+    /// The aero model this instance was compiled with.
+    pub fn aero(&self) -> AeroModel {
+        self.aero
+    }
+
+    /// The compiled model (parameter and variable names, structure report).
+    pub fn compiled(&self) -> &CompiledModel {
+        &self.model
+    }
+
+    /// Index of a model parameter by its dotted name (e.g. `ball.cd0`, `z_land`), for
+    /// [`fly_with`](Self::fly_with) overrides.
+    pub fn parameter_index(&self, name: &str) -> Option<usize> {
+        self.model.param_index(name)
+    }
+
+    /// Flies `launch` through `air`.
+    pub fn fly(&self, launch: &Launch, air: &Air) -> Result<FlightResult, FlightError> {
+        self.fly_with(launch, air, &[])
+    }
+
+    /// Same, with extra parameter overrides (used by the calibration fit: coefficient
+    /// parameters). Overrides are applied after the launch and air, so they win.
+    pub fn fly_with(
+        &self,
+        launch: &Launch,
+        air: &Air,
+        overrides: &[(usize, f64)],
+    ) -> Result<FlightResult, FlightError> {
+        let res = self.run(launch, air, overrides, OutputTimes::Times(Vec::new()))?;
+        self.result(launch, &res)
+    }
+
+    /// With the recorded trajectory (for `--output` and plots), every `dt` seconds plus the
+    /// apex and the landing.
+    pub fn trajectory(
+        &self,
+        launch: &Launch,
+        air: &Air,
+        overrides: &[(usize, f64)],
+        dt: f64,
+    ) -> Result<(FlightResult, SimResult), FlightError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(FlightError::BadInput {
+                what: format!("output spacing must be positive ({dt} s)"),
+            });
+        }
+        let res = self.run(launch, air, overrides, OutputTimes::Interval(dt))?;
+        Ok((self.result(launch, &res)?, res))
+    }
+
+    /// Sets the integrator tolerances (the default is the model file's: rtol = atol = 1e-10).
+    pub fn set_tolerance(&mut self, rtol: f64, atol: f64) {
+        self.options.rtol = rtol;
+        self.options.atol = atol;
+    }
+
+    fn run(
+        &self,
+        launch: &Launch,
+        air: &Air,
+        overrides: &[(usize, f64)],
+        output: OutputTimes,
+    ) -> Result<SimResult, FlightError> {
+        launch.check()?;
+        air.check()?;
+        let s = &self.slots;
+        let mut set: Vec<(usize, f64)> = Vec::with_capacity(20 + overrides.len());
+        for i in 0..3 {
+            set.push((s.position[i], launch.position[i]));
+            set.push((s.velocity[i], launch.velocity[i]));
+            set.push((s.spin[i], launch.spin[i]));
+            set.push((s.wind[i], air.wind[i]));
+        }
+        set.push((s.temperature, air.temperature));
+        set.push((s.pressure, air.pressure));
+        set.push((s.humidity, air.humidity));
+        if let Some(profile) = &air.log_profile {
+            set.push((s.log_profile, 1.0));
+            set.push((s.h_ref, profile.reference_height));
+            set.push((s.roughness, profile.roughness));
+        } else {
+            set.push((s.log_profile, 0.0));
+        }
+        set.extend_from_slice(overrides);
+        let p = self.model.parameters_with(&set);
+        let opts = SimOptions {
+            output,
+            ..self.options.clone()
+        };
+        let res = simulate(&self.model, &p, &opts)?;
+        if res.stopped_by.as_deref() != Some("landing") {
+            return Err(FlightError::NoLanding {
+                t_end: self.options.t_end,
+            });
+        }
+        Ok(res)
+    }
+
+    fn result(&self, launch: &Launch, res: &SimResult) -> Result<FlightResult, FlightError> {
+        let c = &self.columns;
+        let last = res.rows.last().ok_or_else(|| internal("no rows".into()))?;
+        let flight_time_s = res.times.last().copied().unwrap_or(0.0);
+        let pos: [f64; 3] = c.position.map(|j| last[j]);
+        let vel: [f64; 3] = c.velocity.map(|j| last[j]);
+        let spin: [f64; 3] = c.spin.map(|j| last[j]);
+        let dx = pos[0] - launch.position[0];
+        let dy = pos[1] - launch.position[1];
+        let horizontal = vel[0].hypot(vel[1]);
+        // Apex: the row recorded at the apex event; a ball that never climbs has its apex at
+        // launch (run() rejects such launches, but keep the result well defined).
+        let (apex_m, apex_time_s) = res
+            .events
+            .iter()
+            .find(|e| e.name == "apex")
+            .and_then(|e| {
+                let k = res.times.iter().position(|&t| t == e.t)?;
+                Some((res.rows[k][c.position[2]], e.t))
+            })
+            .unwrap_or((launch.position[2], 0.0));
+        Ok(FlightResult {
+            carry_m: dx.hypot(dy),
+            carry_along_m: dx,
+            lateral_m: dy,
+            apex_m,
+            apex_time_s,
+            flight_time_s,
+            landing_speed_mps: (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]).sqrt(),
+            landing_angle_deg: (-vel[2]).atan2(horizontal).to_degrees(),
+            landing_spin_rpm: (spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]).sqrt()
+                * 60.0
+                / (2.0 * std::f64::consts::PI),
+            landing_position: pos,
+        })
+    }
+}
+
+/// A failure that means the built-in model files and this code disagree.
+fn internal(what: String) -> FlightError {
+    FlightError::BadInput {
+        what: format!("built-in flight model: {what}"),
+    }
+}
