@@ -233,7 +233,8 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
             }
             report.torn += torn.len();
         }
-        if !solved && !(opts.solve_explicit && !b.is_scalar()) {
+        let torn_loop = opts.solve_explicit && !b.is_scalar();
+        if !solved && !torn_loop {
             kept_eqs.extend(&block_res);
             for u in &unknowns {
                 if let Symbol::Var(v) = u {
