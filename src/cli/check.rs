@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use fairway::pipeline::reduce_file;
 
-use super::{loader, model_path, Failure};
+use super::{emit, loader, model_path, outln, Failure};
 
 /// Arguments of `fairway check`.
 #[derive(Debug, Args)]
@@ -22,32 +22,43 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     let path = model_path(&a.model);
     let (_, sys) = reduce_file(&loader(), &path, a.root.as_deref())?;
     let r = &sys.report;
-    println!("model `{}` ({})", sys.name, path.display());
-    println!(
+    let mut out = String::new();
+    outln!(out, "model `{}` ({})", sys.name, path.display());
+    outln!(
+        out,
         "  after flattening:      {} equations, {} variables, {} parameters",
-        r.flat_equations, r.flat_variables, r.parameters
+        r.flat_equations,
+        r.flat_variables,
+        r.parameters
     );
-    println!(
+    outln!(
+        out,
         "  alias elimination:     {} variables removed, {} equations left",
-        r.aliases, r.equations_after_alias
+        r.aliases,
+        r.equations_after_alias
     );
-    println!("  states:                {}", r.states);
-    println!(
+    outln!(out, "  states:                {}", r.states);
+    outln!(
+        out,
         "  BLT blocks:            {} (largest {})",
         r.blocks.len(),
         r.largest_block
     );
-    println!("  solved symbolically:   {}", r.solved);
-    println!("  tearing variables:     {}", r.torn);
-    println!(
+    outln!(out, "  solved symbolically:   {}", r.solved);
+    outln!(out, "  tearing variables:     {}", r.torn);
+    outln!(
+        out,
         "  to the integrator:     {} residuals ({} states, {} algebraic)",
-        r.residuals, sys.n_states, r.algebraic
+        r.residuals,
+        sys.n_states,
+        r.algebraic
     );
-    println!(
+    outln!(
+        out,
         "  index:                 {} (structural index <= 1)",
         r.verdict
     );
-    println!("blocks in solve order:");
+    outln!(out, "blocks in solve order:");
     for (i, b) in r.blocks.iter().enumerate() {
         let how = if b.solved {
             "solved".to_string()
@@ -56,7 +67,8 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         } else {
             "residual".to_string()
         };
-        println!(
+        outln!(
+            out,
             "  {:>3}. [{how}] {} <- {}",
             i + 1,
             b.unknowns.join(", "),
@@ -64,7 +76,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         );
     }
     for w in &r.warnings {
-        println!("warning: {w}");
+        outln!(out, "warning: {w}");
     }
-    Ok(())
+    emit(&out)
 }

@@ -47,6 +47,31 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
     }
 }
 
+/// Appends a line to a `String` buffer (formatting into a `String` cannot fail).
+macro_rules! outln {
+    ($buf:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($buf, $($arg)*);
+    }};
+}
+pub(crate) use outln;
+
+/// Writes a command's output to stdout. A closed pipe (`fairway ... | head`) is not an error:
+/// the reader has what it wanted.
+pub fn emit(text: &str) -> Result<(), Failure> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Failure::Run(anyhow::anyhow!("cannot write to stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// The model built into the binary, so `fairway simulate` works anywhere.
 pub const DEFAULT_MODEL: &str = "<built-in>/models/reference/rlc.toml";
 

@@ -11,7 +11,7 @@ use fairway::sim::{simulate, CompiledModel, OutputTimes, SimOptions, SolverChoic
 use fairway::units::{quantity_in, Dimension};
 
 use super::output::{csv, summary, write_atomic};
-use super::{loader, model_path, redeclarations, Failure};
+use super::{emit, loader, model_path, outln, redeclarations, Failure};
 
 /// Arguments of `fairway simulate`. Quantities accept units (`2s`, `10 ms`); a bare number
 /// means SI.
@@ -221,12 +221,14 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     if let Some(out) = &a.output {
         write_atomic(out, csv(&result).as_bytes())?;
     }
+    let mut out = String::new();
     if a.json {
         let s = serde_json::to_string_pretty(&summary(&model, &result))
             .context("cannot print the summary")?;
-        println!("{s}");
+        outln!(out, "{s}");
     } else {
-        println!(
+        outln!(
+            out,
             "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events",
             model.name,
             result.solver,
@@ -237,9 +239,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         );
         if let Some(row) = result.rows.last() {
             for (n, v) in result.names.iter().zip(row) {
-                println!("  {n} = {v}");
+                outln!(out, "  {n} = {v}");
             }
         }
     }
-    Ok(())
+    emit(&out)
 }

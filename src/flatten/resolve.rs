@@ -8,7 +8,10 @@ use super::connect::connection_equations;
 use super::error::{suggest, FlattenError};
 use super::instantiate::{Declarations, Entity, PendingValue, Scope};
 use super::{EquationOrigin, FlatEquation, FlatEvent, FlatModel, FlatParam, FlatVar};
-use crate::expr::parse::{parse_condition, parse_equation, parse_expr, ParseError, Resolver, Span};
+use crate::expr::diff::DiffError;
+use crate::expr::parse::{
+    parse_condition, parse_equation, parse_expr, ParseError, ParseErrorKind, Resolver, Span,
+};
 use crate::expr::{display, ExprArena, ExprId, Symbol};
 use crate::model::{Location, Text, Value};
 use crate::units::{self, parse_quantity, Dim, Dimension, UnitError};
@@ -134,10 +137,28 @@ fn parse_in_scope<T>(
             .take()
             .unwrap_or_else(|| FlattenError::Syntax {
                 loc: text.loc.shifted(e.span.start),
-                message: e.to_string(),
+                message: syntax_message(names, &e.kind),
                 context: context.to_string(),
             })
     })
+}
+
+/// The parser's message without its byte offsets (the location already says where), and with
+/// variable names instead of internal indices.
+fn syntax_message(names: &Names<'_>, kind: &ParseErrorKind) -> String {
+    match kind {
+        ParseErrorKind::Derivative(DiffError::SecondDerivative { var }) => {
+            let name = names
+                .decls
+                .vars
+                .get(*var as usize)
+                .map_or("?", |v| v.name.as_str());
+            format!(
+                "der() of an expression that already contains der({name}): second derivatives are not supported; introduce a variable for der({name})"
+            )
+        }
+        other => other.to_string(),
+    }
 }
 
 /// Reads every pending text of `decls` into the flat model.
