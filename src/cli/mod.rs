@@ -2,6 +2,7 @@
 //! (`anyhow`); the library below reports typed errors.
 
 mod check;
+mod flight;
 mod output;
 mod simulate;
 
@@ -31,6 +32,8 @@ enum Command {
     /// Print the structure report of a model: counts before and after simplification, BLT
     /// blocks, index verdict.
     Check(check::CheckArgs),
+    /// Fly a golf ball from launch-monitor numbers: carry, apex, landing (bare numbers are SI).
+    Flight(Box<flight::FlightArgs>),
 }
 
 /// A failure, classified for the exit code.
@@ -75,9 +78,10 @@ pub fn emit(text: &str) -> Result<(), Failure> {
 /// The model built into the binary, so `fairway simulate` works anywhere.
 pub const DEFAULT_MODEL: &str = "<built-in>/models/reference/rlc.toml";
 
-/// A loader that knows the built-in models.
+/// A loader that knows the built-in models (the flight model and its libraries come from
+/// [`fairway::golf::flight::flight_loader`]).
 pub fn loader() -> Loader {
-    Loader::new()
+    fairway::golf::flight::flight_loader()
         .embed(
             DEFAULT_MODEL,
             include_str!("../../models/reference/rlc.toml"),
@@ -117,6 +121,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
+        Command::Flight(a) => flight::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
