@@ -379,3 +379,146 @@ fn bad_inputs_are_errors_not_panics() {
         .trajectory(&paper_launch(), &Air::default(), &[], 0.0)
         .is_err());
 }
+
+fn fairway(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_fairway"))
+        .args(args)
+        .output()
+        .expect("fairway runs")
+}
+
+#[test]
+fn cli_units_parse_and_json_has_the_keys() {
+    // One launch in three spellings: unit suffixes, bare SI numbers, other units
+    // (150 mph = 67.056 m/s exactly; 0.36 rad = 20.6264806 deg; 170 rad/s = 1623.38042 rpm).
+    let spellings = [
+        ["150mph", "0.36rad", "170rad/s"],
+        ["67.056", "0.36", "170"],
+        [
+            "241.4016km/h",
+            "20.626480624709636deg",
+            "1623.3804195373325rpm",
+        ],
+    ];
+    let mut carries = Vec::new();
+    for [v, a, s] in spellings {
+        let out = fairway(&[
+            "flight",
+            "--ball-speed",
+            v,
+            "--launch-angle",
+            a,
+            "--spin",
+            s,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        for key in [
+            "carry_m",
+            "carry_yd",
+            "carry_along_m",
+            "lateral_m",
+            "apex_m",
+            "apex_time_s",
+            "flight_time_s",
+            "landing_speed_mps",
+            "landing_angle_deg",
+            "landing_spin_rpm",
+        ] {
+            assert!(j[key].is_f64(), "{key} missing");
+        }
+        assert_eq!(j["aero"], "calibrated");
+        assert!((j["input"]["ball_speed_mps"].as_f64().unwrap() - 67.056).abs() < 1e-9);
+        assert!(
+            (j["carry_yd"].as_f64().unwrap() * 0.9144 - j["carry_m"].as_f64().unwrap()).abs()
+                < 1e-9
+        );
+        carries.push(j["carry_m"].as_f64().unwrap());
+    }
+    assert_eq!(carries[0], carries[1]);
+    // Decimal round-off in the converted spellings: 1e-9 relative.
+    assert!((carries[2] - carries[0]).abs() < 1e-9 * carries[0]);
+    // The CLI's result is the library's.
+    let launch = Launch::from_monitor(67.056, 0.36, 0.0, 170.0, 0.0);
+    let lib = fly(&model(AeroModel::Calibrated), &launch, &Air::default());
+    assert!((carries[0] - lib.carry_m).abs() < 1e-9);
+}
+
+#[test]
+fn cli_writes_the_trajectory_and_selects_the_aero_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("traj.csv");
+    let out = fairway(&[
+        "flight",
+        "--ball-speed",
+        "67m/s",
+        "--launch-angle",
+        "12deg",
+        "--spin",
+        "2700rpm",
+        "--spin-axis",
+        "-3deg",
+        "--aero",
+        "lyu",
+        "--wind",
+        "2m/s,0,0",
+        "--wind-profile",
+        "10m,0.03m",
+        "--temperature",
+        "25degC",
+        "--pressure",
+        "1000hPa",
+        "--humidity",
+        "50%",
+        "--json",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["aero"], "lyu");
+    assert!(
+        j["lateral_m"].as_f64().unwrap() > 0.0,
+        "negative tilt draws left"
+    );
+    assert!((j["input"]["temperature_k"].as_f64().unwrap() - 298.15).abs() < 1e-9);
+    assert!((j["input"]["humidity"].as_f64().unwrap() - 0.5).abs() < 1e-12);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("time,") && header.contains("ball.z"));
+    assert!(csv.lines().count() > 100);
+}
+
+#[test]
+fn cli_bad_inputs_exit_2_with_a_message() {
+    let base = ["flight", "--launch-angle", "10deg", "--spin", "2000rpm"];
+    for extra in [
+        &["--ball-speed", "-5m/s"][..],
+        &["--ball-speed", "5furlong"],
+        &["--ball-speed", "nan"],
+        &["--ball-speed", "5deg"],
+        &["--ball-speed", "60", "--humidity", "1.5"],
+        &["--ball-speed", "60", "--aero", "foo"],
+        &["--ball-speed", "60", "--wind", "1,2"],
+        &["--ball-speed", "60", "--temperature", "-300degC"],
+        &["--ball-speed", "60", "--wind-profile", "0.01m,0.03m"],
+    ] {
+        let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+        let out = fairway(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
