@@ -58,7 +58,7 @@ fn without_aerodynamics_range_and_apex_are_the_analytic_projectile() {
     let range = v * v * (2.0 * a).sin() / G;
     let apex = (v * a.sin()).powi(2) / (2.0 * G);
     let t_flight = 2.0 * v * a.sin() / G;
-    // rtol 1e-10 integration and exact root location: 1e-6 relative is the bar.
+    // rtol 1e-9 integration and root location to round-off: 1e-6 relative is the bar.
     assert!(
         (r.carry_m - range).abs() / range < 1e-6,
         "{} vs {range}",
@@ -244,7 +244,7 @@ fn mechanical_energy_only_decreases_without_wind() {
             .unwrap();
         let e = col(&res, "ball.E");
         // Drag power -1/2 rho A C_D V^3 < 0 and lift is perpendicular to v; the slack covers
-        // the integration tolerance (rtol 1e-10) on a 100 J energy.
+        // the integration tolerance (rtol 1e-9) on a 100 J energy.
         for w in e.windows(2) {
             assert!(w[1] <= w[0] + 1e-7 * e[0], "{aero:?}: {} -> {}", w[0], w[1]);
         }

@@ -2,7 +2,7 @@
 //!
 //! [`FlightModel::new`] compiles `models/golf/flight.toml` (built into the binary) once, with the
 //! chosen aerodynamic model swapped in for the `ball` instance; every [`FlightModel::fly`] then
-//! only writes the launch and air into the parameter vector and integrates (CVODE BDF, stopped
+//! only writes the launch and air into the parameter vector and integrates (CVODE Adams, stopped
 //! by the landing event). The model is immutable and `Send + Sync`, so one instance can serve
 //! many threads.
 //!
@@ -285,7 +285,7 @@ impl FlightModel {
         Ok((self.result(launch, &res)?, res))
     }
 
-    /// Sets the integrator tolerances (the default is the model file's: rtol = atol = 1e-10).
+    /// Sets the integrator tolerances (the default is the model file's: rtol = atol = 1e-9, CVODE Adams).
     pub fn set_tolerance(&mut self, rtol: f64, atol: f64) {
         self.options.rtol = rtol;
         self.options.atol = atol;
