@@ -6,6 +6,7 @@
 
 pub mod flight;
 pub mod launch;
+pub mod swing;
 
 pub use flight::{AeroModel, FlightError, FlightModel, FlightResult};
 pub use launch::{Air, Launch, LogProfile};
