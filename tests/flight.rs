@@ -522,3 +522,17 @@ fn cli_bad_inputs_exit_2_with_a_message() {
         );
     }
 }
+
+#[test]
+fn flight_model_can_be_shared_across_threads() {
+    fn shareable<T: Send + Sync>() {}
+    shareable::<FlightModel>();
+    // And two threads flying the same instance agree with one another.
+    let m = model(AeroModel::Calibrated);
+    let (a, b) = std::thread::scope(|s| {
+        let h1 = s.spawn(|| fly(&m, &paper_launch(), &Air::default()));
+        let h2 = s.spawn(|| fly(&m, &paper_launch(), &Air::default()));
+        (h1.join().unwrap(), h2.join().unwrap())
+    });
+    assert_eq!(a, b);
+}
