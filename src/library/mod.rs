@@ -4,6 +4,9 @@
 //!
 //! Depends only on `model` (and `expr`/`units` through it), never on the layers below.
 
+pub mod multibody;
+pub mod rotational;
+
 use crate::model::Library;
 
 /// Adds every built-in connector and component type to `lib`, except names `lib` already defines.
@@ -19,5 +22,8 @@ pub fn add_builtins(lib: &mut Library) {
 
 /// The built-in library.
 pub fn builtins() -> Library {
-    Library::default()
+    let mut lib = Library::default();
+    rotational::register(&mut lib);
+    multibody::register(&mut lib);
+    lib
 }
