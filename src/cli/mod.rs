@@ -2,6 +2,7 @@
 //! (`anyhow`); the library below reports typed errors.
 
 mod check;
+mod fit_aero;
 mod flight;
 mod output;
 mod simulate;
@@ -34,6 +35,9 @@ enum Command {
     Check(check::CheckArgs),
     /// Fly a golf ball from launch-monitor numbers: carry, apex, landing (bare numbers are SI).
     Flight(Box<flight::FlightArgs>),
+    /// Fit the calibrated ball's coefficients to launch-monitor averages and print the residuals
+    /// of every aero model (docs/components/aero.md).
+    FitAero(fit_aero::FitAeroArgs),
 }
 
 /// A failure, classified for the exit code.
@@ -122,6 +126,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
         Command::Flight(a) => flight::run(a),
+        Command::FitAero(a) => fit_aero::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,6 +4,7 @@
 //! (models/golf/, models/library/aero.toml, models/library/atmosphere.toml) and exposes typed
 //! Rust functions over them.
 
+pub mod calibrate;
 pub mod flight;
 pub mod launch;
 pub mod swing;

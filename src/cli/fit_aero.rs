@@ -1,0 +1,315 @@
+//! `fairway fit-aero`: fit the calibrated ball to launch-monitor averages and print the fit, the
+//! per-club residuals, and the same residuals for the published coefficient models.
+//!
+//! This is the reproducible procedure behind the default coefficients of `GolfBallCalibrated`
+//! (models/library/aero.toml); docs/components/aero.md shows its output.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use clap::Args;
+use fairway::golf::calibrate::{
+    self, parse_shots, rms, weighted_sse, Calibration, ClubShot, Comparison, Fit, FitSettings,
+    N_PARAMS, PARAMETERS,
+};
+use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
+use serde_json::{json, Value};
+
+use super::{emit, outln, Failure};
+
+/// The data file shipped with the project, also built into the binary so the command works
+/// from any directory.
+const BUILT_IN_DATA: &str = include_str!("../../data/trackman_pga_tour.csv");
+/// Where the built-in copy comes from (shown in messages).
+const BUILT_IN_DATA_PATH: &str = "data/trackman_pga_tour.csv";
+
+/// The paper's launch (McNally & McPhee 2018, section 3): 241 km/h, 20.5 deg, 1620 rpm.
+const PAPER_LAUNCH: (f64, f64, f64) = (241.0 / 3.6, 20.5, 1620.0);
+/// The carry the paper reports for that launch, yd.
+const PAPER_CARRY_YD: f64 = 257.0;
+
+/// Arguments of `fairway fit-aero`.
+#[derive(Debug, Args)]
+pub struct FitAeroArgs {
+    /// Launch-monitor data (CSV, see data/trackman_pga_tour.csv for the columns).
+    /// Default: the built-in copy of data/trackman_pga_tour.csv.
+    #[arg(long)]
+    data: Option<PathBuf>,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Do not fit: only evaluate the committed coefficients (and the published models).
+    #[arg(long)]
+    no_fit: bool,
+    /// Objective evaluations of the global (CRS2-LM) pass; 0 skips it.
+    #[arg(long, default_value_t = FitSettings::default().global_evals)]
+    global_evals: u32,
+    /// Objective evaluations of the local (BOBYQA) polish.
+    #[arg(long, default_value_t = FitSettings::default().local_evals)]
+    local_evals: u32,
+    /// Seed of the global pass.
+    #[arg(long, default_value_t = FitSettings::default().seed)]
+    seed: u64,
+}
+
+/// One model's residuals on the data.
+struct Row {
+    name: String,
+    comparisons: Vec<Comparison>,
+    objective: f64,
+    paper_carry_yd: f64,
+}
+
+/// Runs `fairway fit-aero`.
+pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
+    let shots = read_data(a.data.as_deref())?;
+    let settings = FitSettings {
+        global_evals: a.global_evals,
+        local_evals: a.local_evals,
+        seed: a.seed,
+        ..FitSettings::default()
+    };
+    let cal = Calibration::new(shots.clone())?;
+    let committed = cal.committed();
+    let fit = if a.no_fit {
+        None
+    } else {
+        Some(cal.fit(&committed, &settings)?)
+    };
+    let mut rows = Vec::new();
+    rows.push(row_of(
+        "calibrated (committed)",
+        &cal,
+        &committed,
+        &settings,
+    )?);
+    if let Some(f) = &fit {
+        rows.push(row_of("calibrated (this fit)", &cal, &f.values, &settings)?);
+    }
+    for aero in [AeroModel::SmitsSmith1994, AeroModel::Lyu2018] {
+        let model = FlightModel::new(aero)?;
+        let comparisons = calibrate::compare(&model, &shots, &[])?;
+        rows.push(Row {
+            name: aero.name().to_string(),
+            objective: weighted_sse(&comparisons, settings.sigma_rel),
+            paper_carry_yd: paper_carry(&model, &[])?,
+            comparisons,
+        });
+    }
+    let text = if a.json {
+        let v = json_report(&committed, fit.as_ref(), &rows, &settings);
+        format!("{}\n", serde_json::to_string_pretty(&v)?)
+    } else {
+        text_report(&committed, fit.as_ref(), &rows, &settings)
+    };
+    emit(&text)
+}
+
+/// Reads the data file (or the built-in copy); errors name the file and line.
+fn read_data(path: Option<&Path>) -> Result<Vec<ClubShot>, Failure> {
+    let shots = match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read data file {}", p.display()))?;
+            parse_shots(&text, p)?
+        }
+        None => parse_shots(BUILT_IN_DATA, Path::new(BUILT_IN_DATA_PATH))?,
+    };
+    Ok(shots)
+}
+
+fn row_of(
+    name: &str,
+    cal: &Calibration,
+    values: &[f64; N_PARAMS],
+    settings: &FitSettings,
+) -> Result<Row, Failure> {
+    let comparisons = cal.compare(values)?;
+    Ok(Row {
+        name: name.to_string(),
+        objective: weighted_sse(&comparisons, settings.sigma_rel) + calibrate::penalty(values),
+        paper_carry_yd: paper_carry(cal.model(), &cal.overrides(values))?,
+        comparisons,
+    })
+}
+
+/// Carry of the paper's launch, yd.
+fn paper_carry(model: &FlightModel, overrides: &[(usize, f64)]) -> Result<f64, Failure> {
+    let (v, a, s) = PAPER_LAUNCH;
+    let launch = Launch::from_monitor(
+        v,
+        a.to_radians(),
+        0.0,
+        s * std::f64::consts::TAU / 60.0,
+        0.0,
+    );
+    let r = model.fly_with(&launch, &Air::default(), overrides)?;
+    Ok(r.carry_yd())
+}
+
+fn text_report(
+    committed: &[f64; N_PARAMS],
+    fit: Option<&Fit>,
+    rows: &[Row],
+    settings: &FitSettings,
+) -> String {
+    let mut out = String::new();
+    outln!(
+        out,
+        "objective: sum over clubs of ((sim - meas)/({} meas))^2 for carry, apex, landing angle",
+        settings.sigma_rel
+    );
+    outln!(out, "\ncoefficients of GolfBallCalibrated:");
+    outln!(
+        out,
+        "  {:<8} {:>22} {:>22}",
+        "name",
+        "committed",
+        "this fit"
+    );
+    for (i, p) in PARAMETERS.iter().enumerate() {
+        let fitted = fit.map_or_else(|| "-".to_string(), |f| format!("{:.6e}", f.values[i]));
+        outln!(
+            out,
+            "  {:<8} {:>22.6e} {:>22}",
+            p.name,
+            committed[i],
+            fitted
+        );
+    }
+    if let Some(f) = fit {
+        outln!(
+            out,
+            "  objective {:.4} (after the global pass {:.4}), {} evaluations, {:.1} s; stop: {} / {}",
+            f.objective,
+            f.global_objective,
+            f.evaluations,
+            f.seconds,
+            f.status[0],
+            f.status[1]
+        );
+        outln!(out, "  full precision (for models/library/aero.toml):");
+        for (i, p) in PARAMETERS.iter().enumerate() {
+            outln!(out, "    {} = {:e}", p.name, f.values[i]);
+        }
+    }
+    for row in rows {
+        outln!(out, "\n{}: residuals (simulated - measured)", row.name);
+        outln!(
+            out,
+            "  {:<8} {:>7} {:>7} {:>7}   {:>6} {:>6} {:>6}   {:>6} {:>6} {:>6}",
+            "club",
+            "carry",
+            "sim",
+            "diff",
+            "apex",
+            "sim",
+            "diff",
+            "land",
+            "sim",
+            "diff"
+        );
+        outln!(
+            out,
+            "  {:<8} {:>7} {:>7} {:>7}   {:>6} {:>6} {:>6}   {:>6} {:>6} {:>6}",
+            "",
+            "yd",
+            "yd",
+            "yd",
+            "yd",
+            "yd",
+            "yd",
+            "deg",
+            "deg",
+            "deg"
+        );
+        for c in &row.comparisons {
+            let (m, s, d) = (c.measured, c.simulated, c.difference());
+            outln!(
+                out,
+                "  {:<8} {:>7.1} {:>7.1} {:>+7.1}   {:>6.1} {:>6.1} {:>+6.1}   {:>6.1} {:>6.1} {:>+6.1}",
+                c.club,
+                m.carry_yd,
+                s.carry_yd,
+                d.carry_yd,
+                m.apex_yd,
+                s.apex_yd,
+                d.apex_yd,
+                m.land_deg,
+                s.land_deg,
+                d.land_deg
+            );
+        }
+        let r = rms(&row.comparisons);
+        outln!(
+            out,
+            "  RMS: carry {:.2} yd, apex {:.2} yd, landing angle {:.2} deg; objective {:.2}",
+            r.carry_yd,
+            r.apex_yd,
+            r.land_deg,
+            row.objective
+        );
+        outln!(
+            out,
+            "  paper's launch (241 km/h, 20.5 deg, 1620 rpm): carry {:.1} yd (paper: {PAPER_CARRY_YD} yd)",
+            row.paper_carry_yd
+        );
+    }
+    out
+}
+
+fn json_report(
+    committed: &[f64; N_PARAMS],
+    fit: Option<&Fit>,
+    rows: &[Row],
+    settings: &FitSettings,
+) -> Value {
+    let params = |v: &[f64; N_PARAMS]| -> Value {
+        PARAMETERS
+            .iter()
+            .zip(v)
+            .map(|(p, x)| (p.name.to_string(), json!(x)))
+            .collect::<serde_json::Map<_, _>>()
+            .into()
+    };
+    let models: Vec<Value> = rows
+        .iter()
+        .map(|row| {
+            let r = rms(&row.comparisons);
+            let clubs: Vec<Value> = row
+                .comparisons
+                .iter()
+                .map(|c| {
+                    json!({
+                        "club": c.club,
+                        "carry_yd": { "measured": c.measured.carry_yd, "simulated": c.simulated.carry_yd, "difference": c.difference().carry_yd },
+                        "apex_yd": { "measured": c.measured.apex_yd, "simulated": c.simulated.apex_yd, "difference": c.difference().apex_yd },
+                        "land_deg": { "measured": c.measured.land_deg, "simulated": c.simulated.land_deg, "difference": c.difference().land_deg },
+                    })
+                })
+                .collect();
+            json!({
+                "model": row.name,
+                "objective": row.objective,
+                "rms": { "carry_yd": r.carry_yd, "apex_yd": r.apex_yd, "land_deg": r.land_deg },
+                "paper_launch_carry_yd": row.paper_carry_yd,
+                "clubs": clubs,
+            })
+        })
+        .collect();
+    json!({
+        "sigma_rel": settings.sigma_rel,
+        "committed": params(committed),
+        "fit": fit.map(|f| json!({
+            "values": params(&f.values),
+            "objective": f.objective,
+            "global_objective": f.global_objective,
+            "evaluations": f.evaluations,
+            "status": f.status,
+            "seconds": f.seconds,
+            "seed": settings.seed,
+        })),
+        "paper_carry_yd": PAPER_CARRY_YD,
+        "models": models,
+    })
+}

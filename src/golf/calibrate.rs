@@ -1,0 +1,507 @@
+//! Fitting the calibrated ball (`GolfBallCalibrated` in models/library/aero.toml) to launch-monitor
+//! averages, and comparing any aero model with the same data.
+//!
+//! # What is fitted
+//! The six coefficients of the calibrated form ([`PARAMETERS`]):
+//! `C_D = cd0 + cd_s S + cd_re (Re - 1.5e5)/1e5`, `C_L = cl1 S^cl_exp`, `decay = k_decay V/d`.
+//! Each club of the data file is flown from its ball speed, launch angle and spin (pure
+//! backspin, azimuth 0, from the ground, no wind, ISA sea-level air: TrackMan's tour averages are
+//! not weather-normalised, so they carry ±3–5 % that no fit can remove), and the objective is
+//!
+//! `J = Σ_clubs Σ_{q ∈ carry, apex, landing angle} ((q_sim − q_meas) / (σ_rel q_meas))² + P`
+//!
+//! with `σ_rel = 3 %` ([`FitSettings::sigma_rel`], the middle of TrackMan's ±3–5 %), so every
+//! residual counts as a multiple of its own uncertainty. `P` is a quadratic penalty that keeps
+//! `C_D` inside [0.1, 0.5] at the corners of the (S, Re) box the data's flights visit
+//! ([`S_RANGE`], [`RE_RANGE`]; `C_D` is linear in both, so its extremes over the box are at the
+//! corners); it is zero at any physically sensible point. `C_L ≥ 0` and `decay ≥ 0` follow from
+//! the bounds (`cl1 ≥ 0`, `k_decay ≥ 0`).
+//!
+//! # Procedure
+//! [`Calibration::fit`]: a global pass with NLopt's CRS2-LM (controlled random search with local
+//! mutation) inside the bounds, seeded with a fixed seed so runs repeat, then a BOBYQA polish from
+//! the global point. The flight model is compiled once ([`Calibration::new`]) and every
+//! evaluation only overrides the six parameters through [`FlightModel::fly_with`].
+//!
+//! A flight that fails (the integrator gives up, the ball never lands) makes the objective
+//! [`FAILED_OBJECTIVE`] instead of an error: the optimiser only needs to learn that the point is
+//! bad, and a panic must never unwind through NLopt's C code.
+
+pub mod trackman;
+
+use std::time::Instant;
+
+use nlopt::{Algorithm, Nlopt, Target};
+
+pub use self::trackman::{from_si, load_shots, parse_shots, ClubShot, DataError};
+use super::flight::{AeroModel, FlightError, FlightModel, FlightResult};
+use super::launch::{Air, Launch};
+
+/// A fitted coefficient: its parameter name in `GolfBallCalibrated` and its box bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// Parameter name inside the ball component (`cd0`); the flight model's name is
+    /// `ball.<name>`.
+    pub name: &'static str,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+}
+
+/// The fitted parameters, in the order of every value slice of this module.
+///
+/// Bounds from physics, wide enough that the fit never sits on one unless the data push it:
+/// - `cd0` [0.1, 0.5] and `cd_s` [-0.5, 1.0], `cd_re` [-0.3, 0.3] per 1e5 of Re: golf-ball drag
+///   coefficients in the supercritical regime are 0.2–0.35 (Smits & Smith 1994; Lyu et al. 2018
+///   give 0.22–0.30 over Re 7e4–2.1e5); the penalty then holds C_D in [0.1, 0.5].
+/// - `cl1` [0, 1.5], `cl_exp` [0.2, 1.5]: C_L ≥ 0; exponents from nearly flat (0.2) to
+///   super-linear; Smits & Smith's 0.54 S^0.4 is inside.
+/// - `k_decay` [0, 2e-4]: decay = k V/d; 2e-4 is five times Smits & Smith's 3.8e-5, i.e. up to
+///   0.33 /s at 70 m/s (measured decay is of order 0.03–0.06 /s).
+pub const PARAMETERS: [ParamSpec; 6] = [
+    ParamSpec {
+        name: "cd0",
+        lower: 0.1,
+        upper: 0.5,
+    },
+    ParamSpec {
+        name: "cd_s",
+        lower: -0.5,
+        upper: 1.0,
+    },
+    ParamSpec {
+        name: "cd_re",
+        lower: -0.3,
+        upper: 0.3,
+    },
+    ParamSpec {
+        name: "cl1",
+        lower: 0.0,
+        upper: 1.5,
+    },
+    ParamSpec {
+        name: "cl_exp",
+        lower: 0.2,
+        upper: 1.5,
+    },
+    ParamSpec {
+        name: "k_decay",
+        lower: 0.0,
+        upper: 2e-4,
+    },
+];
+
+/// Number of fitted parameters.
+pub const N_PARAMS: usize = PARAMETERS.len();
+
+/// Spin-ratio range where C_D must stay in [0.1, 0.5]: from below the driver's launch value
+/// (0.08) to above the wedge's late-flight value (≈ 0.5 at PW launch 0.46, growing as the ball
+/// slows).
+pub const S_RANGE: [f64; 2] = [0.05, 0.6];
+
+/// Reynolds-number range of the same check: ISA air, V from 20 m/s (a wedge near its apex) to
+/// 77 m/s (above the driver's 74.7 m/s): Re = ρ V d / μ ≈ 2.9e3 V.
+pub const RE_RANGE: [f64; 2] = [5.5e4, 2.3e5];
+
+/// The drag-coefficient band enforced by the penalty.
+pub const CD_BAND: [f64; 2] = [0.1, 0.5];
+
+/// Objective value of a point where some flight failed.
+pub const FAILED_OBJECTIVE: f64 = 1e9;
+
+/// Weight of the C_D band penalty per unit² of violation (a violation of 0.01 costs 1, as much
+/// as a one-sigma residual).
+const PENALTY_WEIGHT: f64 = 1e4;
+
+/// Measured or simulated outcome of one shot, in the data file's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// Carry, yd.
+    pub carry_yd: f64,
+    /// Apex height above the launch point, yd.
+    pub apex_yd: f64,
+    /// Descent angle at landing, degrees below the horizontal.
+    pub land_deg: f64,
+}
+
+impl Outcome {
+    /// The three values as an array (carry, apex, landing angle).
+    pub fn values(&self) -> [f64; 3] {
+        [self.carry_yd, self.apex_yd, self.land_deg]
+    }
+
+    /// Component-wise `self - other`.
+    pub fn minus(&self, other: &Outcome) -> Outcome {
+        Outcome {
+            carry_yd: self.carry_yd - other.carry_yd,
+            apex_yd: self.apex_yd - other.apex_yd,
+            land_deg: self.land_deg - other.land_deg,
+        }
+    }
+
+    fn measured(shot: &ClubShot) -> Self {
+        Self {
+            carry_yd: from_si("yd", shot.carry),
+            apex_yd: from_si("yd", shot.max_height),
+            land_deg: shot.land_angle.to_degrees(),
+        }
+    }
+
+    fn simulated(r: &FlightResult, launch: &Launch) -> Self {
+        Self {
+            carry_yd: from_si("yd", r.carry_m),
+            apex_yd: from_si("yd", r.apex_m - launch.position[2]),
+            land_deg: r.landing_angle_deg,
+        }
+    }
+}
+
+/// One club: measured against simulated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Club name from the data file.
+    pub club: String,
+    /// The data.
+    pub measured: Outcome,
+    /// The model.
+    pub simulated: Outcome,
+}
+
+impl Comparison {
+    /// Simulated minus measured.
+    pub fn difference(&self) -> Outcome {
+        self.simulated.minus(&self.measured)
+    }
+}
+
+/// Why a calibration could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrateError {
+    /// The data file.
+    #[error(transparent)]
+    Data(#[from] DataError),
+    /// The flight model (compiling it, or one club's flight when comparing).
+    #[error("{club}: {source}")]
+    Flight {
+        /// The club whose flight failed (`<compile>` for the model itself).
+        club: String,
+        /// Why (boxed: a flight error is large and this enum travels in every `Result`).
+        source: Box<FlightError>,
+    },
+    /// A parameter of [`PARAMETERS`] is not in the compiled calibrated model.
+    #[error("the calibrated ball has no parameter `ball.{name}` (models/library/aero.toml)")]
+    MissingParameter {
+        /// The parameter name.
+        name: &'static str,
+    },
+    /// A parameter vector of the wrong length, or outside its bounds.
+    #[error("bad parameter vector: {what}")]
+    BadParameters {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// Flies every shot with `model` (plus `overrides`) and compares with the data.
+pub fn compare(
+    model: &FlightModel,
+    shots: &[ClubShot],
+    overrides: &[(usize, f64)],
+) -> Result<Vec<Comparison>, CalibrateError> {
+    let air = Air::default();
+    shots
+        .iter()
+        .map(|shot| {
+            let launch = launch_of(shot);
+            let r = model.fly_with(&launch, &air, overrides).map_err(|source| {
+                CalibrateError::Flight {
+                    club: shot.club.clone(),
+                    source: Box::new(source),
+                }
+            })?;
+            Ok(Comparison {
+                club: shot.club.clone(),
+                measured: Outcome::measured(shot),
+                simulated: Outcome::simulated(&r, &launch),
+            })
+        })
+        .collect()
+}
+
+/// The launch of a shot: from the origin, straight at the target, pure backspin.
+pub fn launch_of(shot: &ClubShot) -> Launch {
+    Launch::from_monitor(shot.ball_speed, shot.launch_angle, 0.0, shot.spin_rate, 0.0)
+}
+
+/// Weighted sum of squared residuals (without the penalty): each residual divided by
+/// `sigma_rel` times its measured value.
+pub fn weighted_sse(comparisons: &[Comparison], sigma_rel: f64) -> f64 {
+    comparisons
+        .iter()
+        .flat_map(|c| {
+            let m = c.measured.values();
+            let s = c.simulated.values();
+            (0..3).map(move |k| ((s[k] - m[k]) / (sigma_rel * m[k])).powi(2))
+        })
+        .sum()
+}
+
+/// Root-mean-square residual of each outcome over the clubs.
+pub fn rms(comparisons: &[Comparison]) -> Outcome {
+    let n = comparisons.len().max(1) as f64;
+    let mut sum = [0.0; 3];
+    for c in comparisons {
+        for (s, d) in sum.iter_mut().zip(c.difference().values()) {
+            *s += d * d;
+        }
+    }
+    let [carry_yd, apex_yd, land_deg] = sum.map(|s| (s / n).sqrt());
+    Outcome {
+        carry_yd,
+        apex_yd,
+        land_deg,
+    }
+}
+
+/// Settings of [`Calibration::fit`]. The defaults are what `fairway fit-aero` uses and what
+/// produced the committed coefficients.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitSettings {
+    /// Relative standard deviation of every measured value (0.03: TrackMan's ±3–5 %).
+    pub sigma_rel: f64,
+    /// Seed of NLopt's random numbers (CRS2 is stochastic); fixed so runs repeat.
+    pub seed: u64,
+    /// Objective evaluations of the global pass (0: skip it and only polish from the start).
+    pub global_evals: u32,
+    /// Objective evaluations of the BOBYQA polish.
+    pub local_evals: u32,
+    /// Relative tolerance on the parameters that stops the polish.
+    pub xtol_rel: f64,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            sigma_rel: 0.03,
+            seed: 20_180_243, // the paper's article number, Proceedings 2(6), 243
+            global_evals: 1500,
+            local_evals: 600,
+            xtol_rel: 1e-7,
+        }
+    }
+}
+
+/// What a fit found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fit {
+    /// Fitted values, in the order of [`PARAMETERS`].
+    pub values: [f64; N_PARAMS],
+    /// The objective there (weighted SSE + penalty).
+    pub objective: f64,
+    /// The objective after the global pass (equal to the start's if it was skipped).
+    pub global_objective: f64,
+    /// Objective evaluations in total.
+    pub evaluations: usize,
+    /// NLopt's stop reasons, global then local.
+    pub status: [String; 2],
+    /// Wall time, s.
+    pub seconds: f64,
+}
+
+/// The compiled calibrated flight model and the data it is fitted to.
+#[derive(Clone, Debug)]
+pub struct Calibration {
+    model: FlightModel,
+    shots: Vec<ClubShot>,
+    slots: [usize; N_PARAMS],
+}
+
+impl Calibration {
+    /// Compiles the calibrated flight model once and looks up the fitted parameters.
+    pub fn new(shots: Vec<ClubShot>) -> Result<Self, CalibrateError> {
+        let model =
+            FlightModel::new(AeroModel::Calibrated).map_err(|source| CalibrateError::Flight {
+                club: "<compile>".into(),
+                source: Box::new(source),
+            })?;
+        let mut slots = [0; N_PARAMS];
+        for (slot, spec) in slots.iter_mut().zip(PARAMETERS) {
+            *slot = model
+                .parameter_index(&format!("ball.{}", spec.name))
+                .ok_or(CalibrateError::MissingParameter { name: spec.name })?;
+        }
+        Ok(Self {
+            model,
+            shots,
+            slots,
+        })
+    }
+
+    /// The data.
+    pub fn shots(&self) -> &[ClubShot] {
+        &self.shots
+    }
+
+    /// The compiled flight model.
+    pub fn model(&self) -> &FlightModel {
+        &self.model
+    }
+
+    /// The values committed in models/library/aero.toml (the model file's defaults).
+    pub fn committed(&self) -> [f64; N_PARAMS] {
+        let p = self.model.compiled().default_parameters();
+        self.slots.map(|k| p[k])
+    }
+
+    /// The overrides that set the fitted parameters to `values`.
+    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> [(usize, f64); N_PARAMS] {
+        std::array::from_fn(|i| (self.slots[i], values[i]))
+    }
+
+    /// Measured against simulated for every club with `values`.
+    pub fn compare(&self, values: &[f64; N_PARAMS]) -> Result<Vec<Comparison>, CalibrateError> {
+        compare(&self.model, &self.shots, &self.overrides(values))
+    }
+
+    /// The fit objective at `values` ([`FAILED_OBJECTIVE`] if a flight fails).
+    pub fn objective(&self, values: &[f64; N_PARAMS], sigma_rel: f64) -> f64 {
+        match self.compare(values) {
+            Ok(c) => {
+                let j = weighted_sse(&c, sigma_rel) + penalty(values);
+                if j.is_finite() {
+                    j
+                } else {
+                    FAILED_OBJECTIVE
+                }
+            }
+            Err(_) => FAILED_OBJECTIVE,
+        }
+    }
+
+    /// Runs the fit from `start` (a global CRS2-LM pass, then a BOBYQA polish; see the module
+    /// docs). `start` must be inside the bounds.
+    pub fn fit(
+        &self,
+        start: &[f64; N_PARAMS],
+        settings: &FitSettings,
+    ) -> Result<Fit, CalibrateError> {
+        check_bounds(start)?;
+        let began = Instant::now();
+        let evals = std::cell::Cell::new(0usize);
+        let f = |x: &[f64], _grad: Option<&mut [f64]>, _: &mut ()| {
+            evals.set(evals.get() + 1);
+            match <&[f64; N_PARAMS]>::try_from(x) {
+                Ok(v) => self.objective(v, settings.sigma_rel),
+                Err(_) => FAILED_OBJECTIVE,
+            }
+        };
+        let lower = PARAMETERS.map(|p| p.lower);
+        let upper = PARAMETERS.map(|p| p.upper);
+        let mut x = *start;
+        let mut status = [String::from("skipped"), String::new()];
+        let mut global_objective = self.objective(start, settings.sigma_rel);
+        if settings.global_evals > 0 {
+            Nlopt::<fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64, ()>::srand_seed(Some(
+                settings.seed,
+            ));
+            let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
+            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0)?;
+            let (s, j) = run(&opt, &mut x);
+            status[0] = s;
+            global_objective = j;
+        }
+        let mut opt = Nlopt::new(Algorithm::Bobyqa, N_PARAMS, &f, Target::Minimize, ());
+        configure(
+            &mut opt,
+            &lower,
+            &upper,
+            settings.local_evals,
+            settings.xtol_rel,
+        )?;
+        // Initial steps: 5 % of each range, small enough to stay local to the global point.
+        let step: Vec<f64> = PARAMETERS
+            .iter()
+            .map(|p| 0.05 * (p.upper - p.lower))
+            .collect();
+        opt.set_initial_step(&step).map_err(nlopt_error)?;
+        let (s, objective) = run(&opt, &mut x);
+        status[1] = s;
+        Ok(Fit {
+            values: x,
+            objective,
+            global_objective,
+            evaluations: evals.get(),
+            status,
+            seconds: began.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// Sets bounds, the evaluation budget and the tolerance of one NLopt pass.
+fn configure<F: nlopt::ObjFn<()>>(
+    opt: &mut Nlopt<F, ()>,
+    lower: &[f64],
+    upper: &[f64],
+    max_evals: u32,
+    xtol_rel: f64,
+) -> Result<(), CalibrateError> {
+    opt.set_lower_bounds(lower).map_err(nlopt_error)?;
+    opt.set_upper_bounds(upper).map_err(nlopt_error)?;
+    opt.set_maxeval(max_evals).map_err(nlopt_error)?;
+    if xtol_rel > 0.0 {
+        opt.set_xtol_rel(xtol_rel).map_err(nlopt_error)?;
+    }
+    Ok(())
+}
+
+/// Runs one pass; NLopt's "failure" states (a round-off limit, a forced stop) still leave its
+/// best point in `x`, so they are reported, not raised.
+fn run<F: nlopt::ObjFn<()>>(opt: &Nlopt<F, ()>, x: &mut [f64; N_PARAMS]) -> (String, f64) {
+    match opt.optimize(x) {
+        Ok((s, j)) => (format!("{s:?}"), j),
+        Err((s, j)) => (format!("{s:?}"), j),
+    }
+}
+
+fn nlopt_error(e: nlopt::FailState) -> CalibrateError {
+    CalibrateError::BadParameters {
+        what: format!("NLopt refused a setting: {e:?}"),
+    }
+}
+
+/// Rejects a start outside the bounds (NLopt would fail with a bare "invalid args").
+fn check_bounds(x: &[f64; N_PARAMS]) -> Result<(), CalibrateError> {
+    for (v, p) in x.iter().zip(PARAMETERS) {
+        if !(v.is_finite() && *v >= p.lower && *v <= p.upper) {
+            return Err(CalibrateError::BadParameters {
+                what: format!("{} = {v} is outside [{}, {}]", p.name, p.lower, p.upper),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// C_D of the calibrated form (models/library/aero.toml, `GolfBallCalibrated`; the same
+/// expression, kept here for the band penalty and the docs' tables).
+pub fn drag_coefficient(values: &[f64; N_PARAMS], s: f64, re: f64) -> f64 {
+    values[0] + values[1] * s + values[2] * (re - 1.5e5) / 1e5
+}
+
+/// C_L of the calibrated form.
+pub fn lift_coefficient(values: &[f64; N_PARAMS], s: f64) -> f64 {
+    values[3] * s.powf(values[4])
+}
+
+/// Quadratic penalty for C_D outside [`CD_BAND`] at the corners of the (S, Re) box.
+pub fn penalty(values: &[f64; N_PARAMS]) -> f64 {
+    let mut p = 0.0;
+    for s in S_RANGE {
+        for re in RE_RANGE {
+            let cd = drag_coefficient(values, s, re);
+            let v = (CD_BAND[0] - cd).max(0.0) + (cd - CD_BAND[1]).max(0.0);
+            p += PENALTY_WEIGHT * v * v;
+        }
+    }
+    p
+}
