@@ -476,3 +476,54 @@ fn driven_joint_work_equals_kinetic_energy_change() {
         }
     }
 }
+
+/// The `# example:` block of docs/components/actuators.md, run as the CLI runs it (the same
+/// markers as docs/model-format.md): written next to a copy of the library, simulated with
+/// `fairway simulate --json`, and each `# expect: NAME = VALUE +- TOL` checked.
+#[test]
+fn documentation_example_runs_as_documented() {
+    let md = std::fs::read_to_string(common::repo_path("docs/components/actuators.md"))
+        .expect("docs/components/actuators.md");
+    let start = md
+        .find("```toml\n# example: actuated_rotor\n")
+        .expect("the example block")
+        + "```toml\n".len();
+    let block = &md[start..start + md[start..].find("```").expect("end of the block")];
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let lib = dir.path().join("models/library");
+    std::fs::create_dir_all(&lib).expect("models/library");
+    std::fs::copy(
+        common::repo_path("models/library/actuators.toml"),
+        lib.join("actuators.toml"),
+    )
+    .expect("copy the library");
+    let file = dir.path().join("actuated_rotor.toml");
+    std::fs::write(&file, block).expect("write the example");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fairway"))
+        .arg("simulate")
+        .arg(&file)
+        .arg("--json")
+        .output()
+        .expect("run fairway");
+    assert!(
+        out.status.success(),
+        "the example failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    let mut checked = 0;
+    for line in block.lines() {
+        let Some(expect) = line.strip_prefix("# expect: ") else {
+            continue;
+        };
+        let (name, rest) = expect.split_once(" = ").expect("NAME = VALUE +- TOL");
+        let (value, tol) = rest.split_once(" +- ").expect("VALUE +- TOL");
+        let (value, tol): (f64, f64) = (value.parse().expect("value"), tol.parse().expect("tol"));
+        let got = json["final"][name]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no final value of `{name}`"));
+        assert_abs(&format!("documented {name}"), got, value, tol);
+        checked += 1;
+    }
+    assert_eq!(checked, 2, "both documented expectations were checked");
+}
