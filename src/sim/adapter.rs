@@ -197,11 +197,30 @@ pub trait Integrator {
     fn outputs(&mut self, yp: &[f64], out: &mut [f64]);
     /// Evaluates every event-guarded condition directly at the current point.
     fn conditions(&mut self, yp: &[f64], out: &mut [bool]);
+    /// Evaluates every root function (user events, then crossings) at the current point.
+    fn roots(&mut self, yp: &[f64], out: &mut [f64]);
+    /// Takes one internal step towards `tout`.
+    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError>;
 }
 
 impl Integrator for Ida<DaeAdapter<'_>> {
     fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
         self.solve(tout, Mode::Normal)
+    }
+    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+        self.solve(tout, Mode::OneStep)
+    }
+    fn roots(&mut self, yp: &[f64], out: &mut [f64]) {
+        let (t, y) = (self.t(), self.y().to_vec());
+        let sys = self.system_mut();
+        let at = Point {
+            t,
+            y: &y,
+            yp,
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
+        sys.model.roots(&mut sys.inputs.ws, &at, out);
     }
     fn time(&self) -> f64 {
         self.t()
@@ -252,6 +271,21 @@ impl Integrator for Ida<DaeAdapter<'_>> {
 impl Integrator for Cvode<OdeAdapter<'_>> {
     fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
         self.solve(tout, Mode::Normal)
+    }
+    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+        self.solve(tout, Mode::OneStep)
+    }
+    fn roots(&mut self, _yp: &[f64], out: &mut [f64]) {
+        let (t, y) = (self.t(), self.y().to_vec());
+        let sys = self.system_mut();
+        let at = Point {
+            t,
+            y: &y,
+            yp: &[],
+            p: &sys.inputs.p,
+            modes: &sys.inputs.modes,
+        };
+        sys.model.roots(&mut sys.inputs.ws, &at, out);
     }
     fn time(&self) -> f64 {
         self.t()

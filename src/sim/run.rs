@@ -237,6 +237,47 @@ impl Recorder {
     }
 }
 
+/// Fixes the held branch of conditions that sit exactly on their switch at the start.
+///
+/// SUNDIALS does not report a root function that is exactly zero at the initial time and then
+/// leaves zero, so a condition such as `w < 0` for a joint starting at rest would keep whatever
+/// branch its value at t0 gave, even when the motion goes the other way. The remedy: take one
+/// internal step, read on which side each such function left zero, set those modes, and start
+/// again from the initial point.
+fn settle_initial_modes(
+    model: &CompiledModel,
+    integ: &mut dyn Integrator,
+    first_out: f64,
+    total: &mut Stats,
+) -> Result<(), SolverError> {
+    let n_user = model.events.len();
+    let n_cross = model.dae.n_crossings();
+    if n_cross == 0 {
+        return Ok(());
+    }
+    let mut yp = vec![0.0; model.y_names.len()];
+    let mut g = vec![0.0; n_user + n_cross];
+    integ.derivative(&mut yp);
+    integ.roots(&yp, &mut g);
+    let on_switch: Vec<usize> = (0..n_cross).filter(|&c| g[n_user + c] == 0.0).collect();
+    if on_switch.is_empty() {
+        return Ok(());
+    }
+    let (t0, y0) = (integ.time(), integ.state().to_vec());
+    integ.step(first_out)?;
+    integ.derivative(&mut yp);
+    integ.roots(&yp, &mut g);
+    let mut now = vec![false; n_cross];
+    integ.conditions(&yp, &mut now);
+    for c in on_switch {
+        if g[n_user + c] != 0.0 {
+            integ.inputs().modes[c] = now[c];
+        }
+    }
+    add_stats(total, &integ.stats());
+    integ.restart(t0, &y0, first_out)
+}
+
 fn run_loop(
     model: &CompiledModel,
     integ: &mut dyn Integrator,
@@ -256,6 +297,7 @@ fn run_loop(
     let mut events = Vec::new();
     let mut total = Stats::default();
     let mut stopped_by = None;
+    settle_initial_modes(model, integ, times[0], &mut total)?;
     rec.record(integ);
     let mut next = 0;
     while next < times.len() {
