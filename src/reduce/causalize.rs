@@ -9,7 +9,7 @@ use super::{BlockReport, ReduceOptions, ReducedEvent, ReducedSystem, StructureRe
 use crate::expr::solve::solve_linear;
 use crate::expr::{ExprArena, ExprId, Symbol};
 use crate::flatten::FlatModel;
-use crate::structure::{tear, try_classify, EqIdx, Incidence, IndexVerdict, VarIdx};
+use crate::structure::{tear_preferring, try_classify, EqIdx, Incidence, IndexVerdict, VarIdx};
 
 /// Columns of the incidence graph: one per representative variable, plus one per state
 /// derivative.
@@ -418,6 +418,13 @@ fn explicit_solution(arena: &mut ExprArena, e: ExprId, u: Symbol) -> Option<Expr
     (params_only && nonzero).then_some(sol.value)
 }
 
+/// Whether `e = 0` is linear in `u` with a non-zero constant coefficient.
+fn constant_coefficient(arena: &mut ExprArena, e: ExprId, u: Symbol) -> bool {
+    solve_linear(arena, e, u)
+        .and_then(|sol| arena.as_const(sol.coefficient))
+        .is_some_and(|c| c != 0.0)
+}
+
 /// What tearing leaves of a block.
 struct TornBlock {
     /// Residuals in the tearing variables (solutions substituted).
@@ -448,18 +455,33 @@ fn tear_block(
                 .collect()
         })
         .collect();
-    // Every explicit solution the tearing may use, computed once.
+    // Every explicit solution the tearing may use, computed once, and which of them have a
+    // non-zero *constant* coefficient. Inside a loop the heuristic chooses which unknown an
+    // equation gives, so those are preferred: a parameter coefficient may be zero at run time (a
+    // zero offset, a zero product of inertia), and solving `I_12*x + ... = 0` for `x` would
+    // divide by it. Parameter coefficients are used only when no preferred solution is left (a
+    // resistor's `v = R*i` in a linear network). (A scalar block has no such choice: its
+    // coefficient vanishing means the model itself is singular.)
     let mut solutions: HashMap<(EqIdx, VarIdx), ExprId> = HashMap::new();
+    let mut constant: std::collections::HashSet<(EqIdx, VarIdx)> = Default::default();
     for (i, vs) in vars_of.iter().enumerate() {
         for &c in vs {
+            let key = (EqIdx(i as u32), c);
             if let Some(value) = explicit_solution(arena, residuals[i], unknowns[c.index()]) {
-                solutions.insert((EqIdx(i as u32), c), value);
+                solutions.insert(key, value);
+                if constant_coefficient(arena, residuals[i], unknowns[c.index()]) {
+                    constant.insert(key);
+                }
             }
         }
     }
-    let t = tear(&eqs, &cols, &vars_of, &|e, v| {
-        solutions.contains_key(&(e, v))
-    });
+    let t = tear_preferring(
+        &eqs,
+        &cols,
+        &vars_of,
+        &|e, v| constant.contains(&(e, v)),
+        &|e, v| solutions.contains_key(&(e, v)),
+    );
     for &(e, c) in &t.assignments {
         let value = solutions[&(e, c)];
         let value = arena.substitute(value, &mut |s| solution.get(&s).copied());

@@ -37,7 +37,7 @@ pub use diagnose::{diagnose, Diagnosis};
 pub use incidence::Incidence;
 pub use matching::{maximum_matching, Matching};
 pub use pantelides::{pantelides, PantelidesResult};
-pub use tearing::{tear, Tearing};
+pub use tearing::{tear, tear_preferring, Tearing};
 
 #[cfg(test)]
 mod index_tests;

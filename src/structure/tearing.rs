@@ -38,6 +38,26 @@ pub fn tear(
     vars_of: &[Vec<VarIdx>],
     solvable: &dyn Fn(EqIdx, VarIdx) -> bool,
 ) -> Tearing {
+    tear_preferring(eqs, vars, vars_of, solvable, solvable)
+}
+
+/// Tears one block with two grades of solvability: `preferred(eq, var)` pairs are safe to
+/// solve (for example a non-zero constant coefficient), `solvable(eq, var)` pairs may also be
+/// solved but only when nothing preferred is left (a parameter coefficient, which is zero for
+/// some parameter values). Every preferred pair must also be solvable.
+///
+/// An unknown with no preferred equation is torn before anything else: solving for it through
+/// a merely solvable pair would divide by something that may vanish, and if no pair exists it
+/// must be torn anyway. In a multibody tree these are the joint accelerations, which then give
+/// every frame's acceleration and, through the bodies, every force, so the residuals are the
+/// joints' axial torque balances.
+pub fn tear_preferring(
+    eqs: &[EqIdx],
+    vars: &[VarIdx],
+    vars_of: &[Vec<VarIdx>],
+    preferred: &dyn Fn(EqIdx, VarIdx) -> bool,
+    solvable: &dyn Fn(EqIdx, VarIdx) -> bool,
+) -> Tearing {
     let n = eqs.len();
     debug_assert_eq!(n, vars.len());
     debug_assert_eq!(n, vars_of.len());
@@ -78,29 +98,49 @@ pub fn tear(
                 }
             }
         };
+    // The one unknown of equation `i` not known yet, if `i` is unassigned with one left.
+    let single = |i: usize, known: &[bool], assigned: &[bool], remaining: &[usize]| {
+        if assigned[i] || remaining[i] != 1 {
+            return None;
+        }
+        incidence[i].iter().copied().find(|&k| !known[k])
+    };
 
+    for k in 0..n {
+        if !occurs[k].iter().any(|&i| preferred(eqs[i], vars[k])) {
+            out.tearing_vars.push(vars[k]);
+            mark_known(k, &mut known, &mut remaining, &mut queue);
+            n_known += 1;
+        }
+    }
     while n_known < n {
-        let mut progressed = false;
+        // Preferred assignments as long as there are any.
         while let Some(i) = queue.pop() {
-            if assigned[i] || remaining[i] != 1 {
-                continue;
-            }
-            let Some(&k) = incidence[i].iter().find(|&&k| !known[k]) else {
+            let Some(k) = single(i, &known, &assigned, &remaining) else {
                 continue;
             };
-            if !solvable(eqs[i], vars[k]) {
+            if !preferred(eqs[i], vars[k]) {
                 continue;
             }
             assigned[i] = true;
             out.assignments.push((eqs[i], vars[k]));
             mark_known(k, &mut known, &mut remaining, &mut queue);
             n_known += 1;
-            progressed = true;
         }
         if n_known == n {
             break;
         }
-        if !progressed || queue.is_empty() {
+        // Then one merely solvable assignment, if any (lowest equation first: deterministic).
+        let fallback = (0..n).find_map(|i| {
+            let k = single(i, &known, &assigned, &remaining)?;
+            solvable(eqs[i], vars[k]).then_some((i, k))
+        });
+        if let Some((i, k)) = fallback {
+            assigned[i] = true;
+            out.assignments.push((eqs[i], vars[k]));
+            mark_known(k, &mut known, &mut remaining, &mut queue);
+            n_known += 1;
+        } else {
             // Tear the unknown occurring in the most unassigned equations (ties: lowest index,
             // so the result is deterministic).
             let pick = (0..n).filter(|&k| !known[k]).max_by_key(|&k| {
@@ -111,10 +151,9 @@ pub fn tear(
             out.tearing_vars.push(vars[k]);
             mark_known(k, &mut known, &mut remaining, &mut queue);
             n_known += 1;
-            // Equations with one unknown left were pushed by mark_known; also retry any that
-            // were skipped earlier because they were not solvable for what was left.
-            queue.extend((0..n).filter(|&i| !assigned[i] && remaining[i] == 1));
         }
+        // Retry every equation left with one unknown (some were skipped as not preferred).
+        queue.extend((0..n).filter(|&i| !assigned[i] && remaining[i] == 1));
     }
     out.residuals = (0..n).filter(|&i| !assigned[i]).map(|i| eqs[i]).collect();
     out
@@ -182,6 +221,22 @@ mod tests {
         assert!(t.assignments.is_empty());
         assert_eq!(t.tearing_vars.len(), 2);
         assert_eq!(t.residuals.len(), 2);
+    }
+
+    #[test]
+    fn unknowns_no_equation_gives_are_torn_first() {
+        // e0: x1 = f(x0); e1: x2 = f(x1); e2: 0 = g(x0, x1, x2). No equation can give x0 (think
+        // of a joint acceleration whose coefficient depends on the state); x1 occurs in three
+        // equations, x0 in two, so the plain count would tear x1 first and then x0 as well.
+        let eqs = [e(0), e(1), e(2)];
+        let vars = [v(0), v(1), v(2)];
+        let inc = vec![vec![v(0), v(1)], vec![v(1), v(2)], vec![v(0), v(1), v(2)]];
+        let solvable =
+            |eq: EqIdx, var: VarIdx| matches!((eq.index(), var.index()), (0, 1) | (1, 2));
+        let t = tear(&eqs, &vars, &inc, &solvable);
+        assert_eq!(t.tearing_vars, vec![v(0)]);
+        assert_eq!(t.assignments, vec![(e(0), v(1)), (e(1), v(2))]);
+        assert_eq!(t.residuals, vec![e(2)]);
     }
 
     #[test]
