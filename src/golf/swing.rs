@@ -1,9 +1,335 @@
 //! The golfer's swing: `models/golf/golfer.toml` (the 6-DOF golfer of McNally & McPhee 2018)
-//! with a club from `models/golf/club_rigid.toml`, driven by the generator timings of a swing
-//! file (`models/golf/swings/table1.toml`).
+//! with a club from `models/golf/club_rigid.toml` (or any club file with the same interface),
+//! driven by the generator timings of a swing file (`models/golf/swings/table1.toml`).
 //!
-//! - [`file`]: reading and validating swing files, deriving the timings the paper omits.
+//! [`SwingModel::new`] compiles the golfer once; [`SwingModel::simulate`] writes a swing's
+//! timings into the parameter vector (`CompiledModel::parameters_with`) and integrates from
+//! address. Files: [`file`] (swing files and the derived timings), [`metrics`] (top of the
+//! backswing, tempo, lowest point, energy balance).
 
 pub mod file;
+pub mod metrics;
+
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
 
 pub use file::{Bounded, JointTiming, SwingFile, SwingFileError, SwingTimings, Switching};
+pub use metrics::{analyse, MetricsError, SwingMetrics, SwingSeries};
+
+use crate::flatten::{flatten_with, Redeclare};
+use crate::format::Loader;
+use crate::model::Location;
+use crate::reduce::{reduce, ReduceOptions};
+use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
+
+/// Path under which the golfer model is built in.
+pub const GOLFER_MODEL: &str = "<built-in>/models/golf/golfer.toml";
+/// Path under which the rigid club is built in.
+pub const CLUB_RIGID: &str = "<built-in>/models/golf/club_rigid.toml";
+/// The built-in swing file: McNally & McPhee (2018), Table 1.
+pub const TABLE1: &str = include_str!("../../models/golf/swings/table1.toml");
+/// Name of [`TABLE1`] in error messages.
+pub const TABLE1_PATH: &str = "<built-in>/models/golf/swings/table1.toml";
+
+/// Integrator tolerances of a swing: rtol 1e-8, atol 1e-10 (rad, m, J). The energy balance is
+/// checked against these; at 1e-6 the balance error is ~1e-5, still far below any physical
+/// effect, but tighter tolerances cost only about a second per swing.
+const RTOL: f64 = 1e-8;
+/// See [`RTOL`].
+const ATOL: f64 = 1e-10;
+
+/// A loader that knows the golfer, the rigid club and the actuator library they use.
+pub fn swing_loader() -> Loader {
+    Loader::new()
+        .embed(GOLFER_MODEL, include_str!("../../models/golf/golfer.toml"))
+        .embed(
+            CLUB_RIGID,
+            include_str!("../../models/golf/club_rigid.toml"),
+        )
+        .embed(
+            "<built-in>/models/library/actuators.toml",
+            include_str!("../../models/library/actuators.toml"),
+        )
+}
+
+/// Why a swing could not be simulated.
+#[derive(Debug, Error)]
+pub enum SwingError {
+    /// The golfer or club file did not compile.
+    #[error(transparent)]
+    Compile(#[from] crate::pipeline::Error),
+    /// A club file that defines no club component.
+    #[error("club file {}: {what}", path.display())]
+    Club {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        what: String,
+    },
+    /// The golfer model lacks a parameter or variable this code drives or reads.
+    #[error("golfer model has no {kind} `{name}` (the swing code needs it)")]
+    Missing {
+        /// `parameter` or `variable`.
+        kind: &'static str,
+        /// Its flat name.
+        name: String,
+    },
+    /// A bad swing file.
+    #[error(transparent)]
+    File(#[from] SwingFileError),
+    /// The integrator failed.
+    #[error("swing simulation: {0}")]
+    Simulate(#[from] SimError),
+    /// The swing has no top or lowest point.
+    #[error(transparent)]
+    Metrics(#[from] MetricsError),
+    /// A meaningless request (stop time, output spacing).
+    #[error("bad swing input: {what}")]
+    BadInput {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// Joint names of the golfer model, proximal to distal (the `j_*` revolutes, `g_*_back`,
+/// `g_*_down` generators and `p_*` passive torques of models/golf/golfer.toml).
+pub const JOINTS: [&str; 6] = ["pelvis", "torso", "sh_h", "sh_v", "arm", "wrist"];
+
+/// The CSV columns of `fairway swing`: (header, flat variable name).
+pub fn csv_columns() -> Vec<(String, String)> {
+    let mut c = Vec::new();
+    for j in JOINTS {
+        c.push((format!("q_{j}"), format!("j_{j}.q")));
+    }
+    for j in JOINTS {
+        c.push((format!("qd_{j}"), format!("j_{j}.qd")));
+    }
+    for j in JOINTS {
+        for phase in ["back", "down"] {
+            c.push((format!("tau_{j}_{phase}"), format!("g_{j}_{phase}.tau")));
+        }
+    }
+    for j in JOINTS {
+        c.push((format!("tau_passive_{j}"), format!("p_{j}.tau")));
+    }
+    for a in ["x", "y", "z"] {
+        c.push((format!("grip_{a}"), format!("grip_pos.r_{a}")));
+    }
+    for a in ["alpha", "beta", "gamma"] {
+        c.push((format!("grip_{a}"), format!("grip_euler.{a}")));
+    }
+    for a in ["x", "y", "z"] {
+        c.push((format!("head_{a}"), format!("head_pos.r_{a}")));
+    }
+    for a in ["x", "y", "z"] {
+        c.push((format!("head_v{a}"), format!("head_vel.v_{a}")));
+    }
+    c.push(("head_speed".into(), "head_vel.speed".into()));
+    // Row 1 of the world-to-face rotation is the face frame's x axis, the face normal.
+    for (a, j) in [("x", 1), ("y", 2), ("z", 3)] {
+        c.push((format!("face_n{a}"), format!("face_rot.R_1{j}")));
+    }
+    c.push(("x_factor".into(), "x_factor".into()));
+    c.push(("work_joints".into(), "W_joints".into()));
+    c.push(("energy".into(), "E_mech".into()));
+    c
+}
+
+/// A simulated swing: the trajectory and its summary.
+#[derive(Clone, Debug)]
+pub struct Swing {
+    /// Every recorded variable of the golfer model.
+    pub result: SimResult,
+    /// The summary.
+    pub metrics: SwingMetrics,
+    /// The timings that drove it.
+    pub timings: SwingTimings,
+}
+
+impl Swing {
+    /// The recorded series of a flat variable.
+    pub fn series(&self, name: &str) -> Option<Vec<f64>> {
+        self.result.series(name)
+    }
+}
+
+/// The compiled golfer with its club. Compile once, swing many times; immutable and
+/// `Send + Sync`.
+#[derive(Clone, Debug)]
+pub struct SwingModel {
+    model: CompiledModel,
+    tau_deact: f64,
+}
+
+impl SwingModel {
+    /// The built-in golfer with the built-in rigid club.
+    pub fn builtin() -> Result<Self, SwingError> {
+        Self::new(None, None)
+    }
+
+    /// Compiles `golfer` (default: the built-in models/golf/golfer.toml) with the club of
+    /// `club` (default: the golfer file's own `club`, the rigid club). A club file must define
+    /// its club component as its `model` (or as its only component); it replaces the golfer's
+    /// `club` instance and must have the club interface of models/golf/club_rigid.toml.
+    pub fn new(golfer: Option<&Path>, club: Option<&Path>) -> Result<Self, SwingError> {
+        let loader = swing_loader();
+        let golfer_path = golfer.unwrap_or(Path::new(GOLFER_MODEL));
+        let file = loader
+            .load(golfer_path)
+            .map_err(crate::pipeline::Error::from)?;
+        let mut library = file.library.clone();
+        let mut redeclare = Vec::new();
+        if let Some(path) = club {
+            let club_file = loader.load(path).map_err(crate::pipeline::Error::from)?;
+            let root = club_file.root.as_ref().ok_or_else(|| SwingError::Club {
+                path: path.to_path_buf(),
+                what: "no `model` key and not exactly one component: which type is the club?"
+                    .into(),
+            })?;
+            // The club file's definitions win over same-named ones the golfer file loaded.
+            library.connectors.extend(club_file.library.connectors);
+            library.components.extend(club_file.library.components);
+            redeclare.push(Redeclare {
+                path: "club".into(),
+                type_name: root.value.clone(),
+                loc: Location::builtin("--club"),
+            });
+        }
+        crate::library::add_builtins(&mut library);
+        let root = match &file.root {
+            Some(r) => r.clone(),
+            None => {
+                return Err(SwingError::Missing {
+                    kind: "model",
+                    name: "the golfer file's `model` key".into(),
+                })
+            }
+        };
+        let flat = flatten_with(&library, &root.value, &root.loc, &redeclare)
+            .map_err(crate::pipeline::Error::from)?;
+        let opts = ReduceOptions {
+            solve_explicit: file.simulation.solve_explicit.unwrap_or(true),
+        };
+        let reduced = reduce(flat, opts).map_err(crate::pipeline::Error::from)?;
+        let model = CompiledModel::compile(reduced).map_err(crate::pipeline::Error::from)?;
+        let k = model
+            .param_index("tau_deact")
+            .ok_or_else(|| SwingError::Missing {
+                kind: "parameter",
+                name: "tau_deact".into(),
+            })?;
+        let tau_deact = model.default_parameters()[k];
+        let this = Self { model, tau_deact };
+        for (_, var) in csv_columns() {
+            this.var(&var)?;
+        }
+        Ok(this)
+    }
+
+    /// The compiled golfer model (parameter and variable names, structure report).
+    pub fn compiled(&self) -> &CompiledModel {
+        &self.model
+    }
+
+    /// The deactivation time constant of the golfer model, s (the paper's 40 ms), which
+    /// separates the P and TS backswing and downswing generators.
+    pub fn tau_deact(&self) -> f64 {
+        self.tau_deact
+    }
+
+    fn var(&self, name: &str) -> Result<usize, SwingError> {
+        self.model
+            .var_index(name)
+            .ok_or_else(|| SwingError::Missing {
+                kind: "variable",
+                name: name.into(),
+            })
+    }
+
+    /// The parameter overrides that give the golfer `timings`, plus `extra` (applied last).
+    pub fn overrides(
+        &self,
+        timings: &SwingTimings,
+        extra: &[(usize, f64)],
+    ) -> Result<Vec<(usize, f64)>, SwingError> {
+        let mut set = Vec::new();
+        for (name, value) in timings.assignments() {
+            let k = self
+                .model
+                .param_index(name)
+                .ok_or_else(|| SwingError::Missing {
+                    kind: "parameter",
+                    name: name.into(),
+                })?;
+            set.push((k, value));
+        }
+        set.extend_from_slice(extra);
+        Ok(set)
+    }
+
+    /// Simulates `swing` from address (t = 0) to `t_end` (s), recording every `dt` seconds
+    /// (and at every generator switch), with extra parameter overrides `extra` (e.g. from
+    /// `--set`; applied after the swing's timings).
+    pub fn simulate(
+        &self,
+        swing: &SwingFile,
+        t_end: f64,
+        dt: f64,
+        extra: &[(usize, f64)],
+    ) -> Result<Swing, SwingError> {
+        if !(t_end.is_finite() && t_end > 0.0) {
+            return Err(SwingError::BadInput {
+                what: format!("stop time must be positive ({t_end} s)"),
+            });
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SwingError::BadInput {
+                what: format!("output spacing must be positive ({dt} s)"),
+            });
+        }
+        let timings = swing.timings(self.tau_deact)?;
+        let p = self
+            .model
+            .parameters_with(&self.overrides(&timings, extra)?);
+        let opts = SimOptions {
+            t_end,
+            rtol: RTOL,
+            atol: ATOL,
+            output: OutputTimes::Interval(dt),
+            ..SimOptions::default()
+        };
+        let result = simulate(&self.model, &p, &opts)?;
+        let col = |name: &str| -> Result<Vec<f64>, SwingError> {
+            let j = self.var(name)?;
+            Ok(result.rows.iter().map(|r| r[j]).collect())
+        };
+        let (qp, qt, z, v, w, e) = (
+            col("j_pelvis.q")?,
+            col("j_torso.q")?,
+            col("head_pos.r_z")?,
+            col("head_vel.speed")?,
+            col("W_joints")?,
+            col("E_mech")?,
+        );
+        let metrics = analyse(&SwingSeries {
+            t: &result.times,
+            q_pelvis: &qp,
+            q_torso: &qt,
+            head_z: &z,
+            head_speed: &v,
+            work: &w,
+            energy: &e,
+        })?;
+        Ok(Swing {
+            result,
+            metrics,
+            timings,
+        })
+    }
+}
+
+/// The built-in Table-1 swing file.
+pub fn table1() -> Result<SwingFile, SwingFileError> {
+    SwingFile::parse(Path::new(TABLE1_PATH), TABLE1)
+}

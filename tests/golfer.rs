@@ -1,0 +1,347 @@
+//! The 6-DOF golfer (models/golf/golfer.toml) swinging the rigid club through the Table-1 swing
+//! of McNally & McPhee (2018): energy balance, physiological joint ranges, the swing's events
+//! next to the paper's, the swing-file reader's errors, and the grip-kinematics figure
+//! (docs/figures/grip_kinematics.svg, the paper's Figure 3 layout).
+//!
+//! The paper's numbers (3:1 tempo, impact at 0.968 s, 164 km/h) are printed beside ours (run
+//! with `--nocapture`) and tabulated in docs/golf-model.md; they are not asserted, because the
+//! [P] parameters were not calibrated to them (docs/golf-model.md, "Calibration").
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use fairway::golf::swing::{self, Swing, SwingFile, SwingModel};
+
+/// The Table-1 swing, simulated once for all tests of this file (1.1 s: past the lowest point).
+fn table1_swing() -> &'static Swing {
+    static SWING: OnceLock<Swing> = OnceLock::new();
+    SWING.get_or_init(|| {
+        let model = SwingModel::builtin().unwrap_or_else(|e| panic!("golfer compiles: {e}"));
+        let file = swing::table1().expect("table1.toml reads");
+        model
+            .simulate(&file, 1.1, 1e-3, &[])
+            .unwrap_or_else(|e| panic!("Table-1 swing simulates: {e}"))
+    })
+}
+
+fn series(s: &Swing, name: &str) -> Vec<f64> {
+    s.series(name)
+        .unwrap_or_else(|| panic!("no variable `{name}`"))
+}
+
+/// Indices of the records from address to the clubhead's lowest point.
+fn swing_range(s: &Swing) -> std::ops::Range<usize> {
+    let t = &s.result.times;
+    0..t.partition_point(|&x| x <= s.metrics.lowest_time_s)
+}
+
+#[test]
+fn work_of_the_joint_torques_equals_the_change_of_mechanical_energy() {
+    let s = table1_swing();
+    let m = &s.metrics;
+    // W is integrated by IDA next to the motion (der(W_joints) = sum tau qd) at rtol 1e-8; the
+    // global error of a BDF run is typically 10-100 rtol, so 1e-6 relative to the largest
+    // energy change (over 300 J) is the integrator's tolerance with a margin, and far below any
+    // modelling error (a missing torque or a sign slip gives O(1)).
+    assert!(
+        m.energy_balance_error < 1e-6,
+        "energy balance error {:.3e} of {:.1} J",
+        m.energy_balance_error,
+        m.energy_change_j
+    );
+    assert!(
+        m.energy_change_j > 100.0,
+        "the swing does real work: {} J",
+        m.energy_change_j
+    );
+    // Independent check of the last record: the same balance from the recorded columns.
+    let w = series(s, "W_joints");
+    let e = series(s, "E_mech");
+    let last = w.len() - 1;
+    assert!((w[last] - (e[last] - e[0])).abs() < 1e-6 * m.energy_change_j);
+}
+
+/// Physiological ranges, degrees, in the golfer model's joint angles (all + in the downswing
+/// direction), with their sources (docs/golf-model.md, "Joint ranges"):
+/// - pelvis about the vertical: elite pelvis turn at the top 40-60 deg, at impact ~40 deg open
+///   (Myers et al. 2008, J Sports Sci 26:181 [R]); hips and knees allow about 70 deg: +-70;
+/// - torso relative to the pelvis (X-factor): elite maxima 45-60 deg (Myers et al. 2008 [R]);
+///   thoraco-lumbar axial rotation about 60-70 deg each way: +-70;
+/// - shoulder horizontal: adduction across the chest to about 130-140 deg from the abducted arm
+///   (AAOS normal range of motion [R]; golf-model.md 4.3: 2.3 rad) and abduction to about 30 deg
+///   behind the frontal plane: in this model's angle, 90 - 145 = -55 to 90 + 30 = 120;
+/// - shoulder vertical: flexion 0-180 deg (AAOS [R]), arm above the head impossible for a golf
+///   swing; extension 50 deg: 90 - 170 = -80 to 90 + 50 = 140;
+/// - arm long-axis rotation of a straight arm: forearm pronation/supination about +-80 deg plus
+///   humeral internal/external rotation about +-70 deg (AAOS [R]): +-150 from the address;
+/// - wrist: club-lead-arm angle from about 60 deg (the most lag measured in elite downswings
+///   [R]) to 180 deg (club in line with the arm; ulnar deviation of ~30 deg past it would be
+///   anatomically possible but never used before impact).
+const RANGES_DEG: [(&str, f64, f64); 6] = [
+    ("j_pelvis.q", -70.0, 70.0),
+    ("j_torso.q", -70.0, 70.0),
+    ("j_sh_h.q", -55.0, 120.0),
+    ("j_sh_v.q", -80.0, 140.0),
+    ("j_arm.q", -150.0, 150.0),
+    ("j_wrist.q", 60.0, 180.0),
+];
+
+#[test]
+fn joint_angles_stay_in_their_physiological_ranges_from_address_to_the_lowest_point() {
+    let s = table1_swing();
+    let range = swing_range(s);
+    for (name, low, high) in RANGES_DEG {
+        let q = series(s, name);
+        let (min, max) = q[range.clone()]
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        let (min, max) = (min.to_degrees(), max.to_degrees());
+        println!("{name:<11} {min:7.1} .. {max:7.1} deg (range {low} .. {high})");
+        assert!(
+            min >= low && max <= high,
+            "{name} spans {min:.1}..{max:.1} deg, outside {low}..{high}"
+        );
+    }
+}
+
+#[test]
+fn table1_swing_is_a_golf_swing_and_is_reported_beside_the_paper() {
+    let s = table1_swing();
+    let m = &s.metrics;
+    println!("quantity                     this model   paper (McNally & McPhee 2018)");
+    println!(
+        "top of backswing [s]         {:10.3}   not reported",
+        m.top_of_backswing_s
+    );
+    println!("tempo (back:down)            {:10.2}   ~3:1", m.tempo);
+    println!(
+        "address to lowest point [s]  {:10.3}   impact at 0.968",
+        m.lowest_time_s
+    );
+    println!(
+        "peak clubhead speed [km/h]   {:10.1}   164 at impact",
+        m.peak_speed_mps * 3.6
+    );
+    println!(
+        "peak speed time [s]          {:10.3}   (impact 0.968)",
+        m.peak_speed_time_s
+    );
+    println!(
+        "lowest point height [m]      {:10.3}   ball teed, <= 0.1016 m tee",
+        m.lowest_height_m
+    );
+    println!(
+        "speed at lowest [km/h]       {:10.1}",
+        m.lowest_speed_mps * 3.6
+    );
+    println!(
+        "X-factor at top [deg]        {:10.1}   not reported",
+        m.x_factor_top_deg
+    );
+    println!(
+        "energy balance error         {:10.2e}",
+        m.energy_balance_error
+    );
+    // Physical sanity, not the paper's numbers: the top comes after the torso/shoulder
+    // backswing generators switch off (0.619 s) has decelerated the turn and before the
+    // downswing is under way; a backswing longer than the downswing; the head fast through the
+    // bottom (an elite driver swing is 40-55 m/s, TrackMan tour average 113 mph = 50.5 m/s).
+    assert!(
+        (0.5..0.85).contains(&m.top_of_backswing_s),
+        "top {}",
+        m.top_of_backswing_s
+    );
+    assert!((1.5..5.0).contains(&m.tempo), "tempo {}", m.tempo);
+    assert!(
+        m.lowest_time_s > m.top_of_backswing_s && m.lowest_time_s < 1.1,
+        "lowest {}",
+        m.lowest_time_s
+    );
+    assert!(
+        (30.0..60.0).contains(&m.peak_speed_mps),
+        "peak speed {}",
+        m.peak_speed_mps
+    );
+    assert!(m.peak_speed_time_s > m.top_of_backswing_s);
+    assert!(
+        m.lowest_speed_mps > 0.8 * m.peak_speed_mps,
+        "the head is near its top speed at the bottom of the arc"
+    );
+    // Address: the face centre starts where the posture parameters put it (0.03 m above the
+    // ground, golfer.toml `z_face_address`; the address formula ignores the face's toe and
+    // progression offsets, so allow 5 cm), at rest.
+    let z = series(s, "head_pos.r_z");
+    let v = series(s, "head_vel.speed");
+    assert!(
+        (z[0] - 0.03).abs() < 0.05,
+        "face centre at address {}",
+        z[0]
+    );
+    assert!(v[0].abs() < 1e-9);
+}
+
+#[test]
+fn the_face_looks_at_the_target_with_its_loft_at_address() {
+    let s = table1_swing();
+    let n = ["face_rot.R_11", "face_rot.R_12", "face_rot.R_13"].map(|c| series(s, c)[0]);
+    let norm = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    assert!((norm - 1.0).abs() < 1e-12, "unit normal {norm}");
+    // Towards the target (+x), tilted up: the loft (9.8 deg) measured from a shaft that is not
+    // at its 58 deg lie (the hands are lower), so the up-tilt is near but not exactly the loft.
+    assert!(n[0] > 0.95, "{n:?}");
+    let up = n[2].asin().to_degrees();
+    assert!(
+        (5.0..20.0).contains(&up),
+        "face normal {up} deg above horizontal"
+    );
+}
+
+#[test]
+fn a_bad_swing_file_names_the_file_line_and_variable() {
+    let text = swing::TABLE1.replace("value = 0.103", "value = 0.75");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("A_off_back"))
+        .expect("A_off_back line")
+        + 1;
+    let e = SwingFile::parse(Path::new("bad_swing.toml"), text)
+        .expect_err("0.75 is outside [0.0, 0.6]")
+        .to_string();
+    assert!(e.starts_with(&format!("bad_swing.toml:{line}:")), "{e}");
+    assert!(
+        e.contains("`A_off_back` = 0.75 is outside its bounds [0, 0.6]"),
+        "{e}"
+    );
+    let text = swing::TABLE1.replace("[variables]", "tempo = 3\n[variables]");
+    let e = SwingFile::parse(Path::new("bad_swing.toml"), text)
+        .expect_err("unknown key")
+        .to_string();
+    assert!(e.contains("bad_swing.toml:") && e.contains("tempo"), "{e}");
+}
+
+#[test]
+fn a_taller_golfer_is_a_parameter_change() {
+    // H is a parameter of the model file; every segment length and the address posture follow
+    // from it (the compiled model is not rebuilt). The hip height is h_p H.
+    let model = SwingModel::builtin().expect("golfer compiles");
+    let c = model.compiled();
+    let k = c.param_index("H").expect("H");
+    let p = c.parameters_with(&[(k, 1.90)]);
+    let get = |n: &str| p[c.param_index(n).unwrap_or_else(|| panic!("{n}"))];
+    assert!(
+        (get("L_arm") / c.default_parameters()[c.param_index("L_arm").unwrap()] - 1.90 / 1.80)
+            .abs()
+            < 1e-12
+    );
+    assert!((get("hip.r_z") - 0.496 * 1.90).abs() < 1e-12);
+}
+
+#[test]
+fn grip_kinematics_figure() {
+    let s = table1_swing();
+    let range = swing_range(s);
+    let t = &s.result.times[range.clone()];
+    let t_end = s.metrics.lowest_time_s;
+    let progress: Vec<f64> = t.iter().map(|x| 100.0 * x / t_end).collect();
+    let get = |n: &str| series(s, n)[range.clone()].to_vec();
+    let pos = [
+        get("grip_pos.r_x"),
+        get("grip_pos.r_y"),
+        get("grip_pos.r_z"),
+    ];
+    let ang = [
+        get("grip_euler.alpha"),
+        get("grip_euler.beta"),
+        get("grip_euler.gamma"),
+    ]
+    .map(|v| v.iter().map(|a| a.to_degrees()).collect::<Vec<_>>());
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures/grip_kinematics.svg");
+    std::fs::create_dir_all(out.parent().expect("docs/figures")).expect("mkdir");
+    plot(&out, &progress, &pos, &ang).expect("plot");
+    let svg = std::fs::read_to_string(&out).expect("svg written");
+    assert!(
+        svg.contains("<svg") && svg.contains("grip x"),
+        "figure has its curves"
+    );
+    // The grip rises from address to the top and comes back down near its address height.
+    let z = &pos[2];
+    let top = z.iter().cloned().fold(f64::MIN, f64::max);
+    assert!(top > z[0] + 0.4, "grip rises {:.2} -> {top:.2} m", z[0]);
+}
+
+type PlotResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Two panels as the paper's Figure 3: (a) grip position, (b) grip Y-X-Z Euler angles, against
+/// swing progress from address (0 %) to the clubhead's lowest point (100 %).
+fn plot(out: &Path, x: &[f64], pos: &[Vec<f64>; 3], ang: &[Vec<f64>; 3]) -> PlotResult {
+    use plotters::prelude::*;
+    let root = SVGBackend::new(out, (1000, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(500);
+    let colors = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+    ];
+    let panels = [
+        (
+            &left,
+            pos,
+            "(a) grip position",
+            "position [m]",
+            [
+                "grip x (to target)",
+                "grip y (away from ball)",
+                "grip z (up)",
+            ],
+        ),
+        (
+            &right,
+            ang,
+            "(b) grip orientation, Y-X-Z Euler",
+            "angle [deg]",
+            [
+                "alpha (about Y)",
+                "beta (about new X)",
+                "gamma (about newest Z)",
+            ],
+        ),
+    ];
+    for (area, series, title, ylabel, labels) in panels {
+        let (lo, hi) = series
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        let pad = 0.05 * (hi - lo).max(1e-9);
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..100.0, (lo - pad)..(hi + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc("swing progress, address -> lowest clubhead point [%]")
+            .y_desc(ylabel)
+            .draw()?;
+        for ((v, label), color) in series.iter().zip(labels).zip(colors) {
+            chart
+                .draw_series(LineSeries::new(
+                    x.iter().cloned().zip(v.iter().cloned()),
+                    color.stroke_width(2),
+                ))?
+                .label(label)
+                .legend(move |(px, py)| {
+                    PathElement::new(vec![(px, py), (px + 18, py)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerLeft)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
