@@ -50,6 +50,9 @@ pub struct FitAeroArgs {
     /// Seed of the global pass.
     #[arg(long, default_value_t = FitSettings::default().seed)]
     seed: u64,
+    /// Fit the spin decay k_decay too (by default it is held at Smits & Smith's law).
+    #[arg(long)]
+    free_decay: bool,
 }
 
 /// One model's residuals on the data.
@@ -63,18 +66,21 @@ struct Row {
 /// Runs `fairway fit-aero`.
 pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
     let shots = read_data(a.data.as_deref())?;
-    let settings = FitSettings {
+    let mut settings = FitSettings {
         global_evals: a.global_evals,
         local_evals: a.local_evals,
         seed: a.seed,
         ..FitSettings::default()
     };
+    if a.free_decay {
+        settings = settings.free_decay();
+    }
     let cal = Calibration::new(shots.clone())?;
     let committed = cal.committed();
     let fit = if a.no_fit {
         None
     } else {
-        Some(cal.fit(&committed, &settings)?)
+        Some(cal.fit(&settings.clamp(&committed), &settings)?)
     };
     let mut rows = Vec::new();
     rows.push(row_of(
@@ -162,16 +168,21 @@ fn text_report(
     outln!(out, "\ncoefficients of GolfBallCalibrated:");
     outln!(
         out,
-        "  {:<8} {:>22} {:>22}",
+        "  {:<8} {:>14} {:>14}   bounds",
         "name",
         "committed",
         "this fit"
     );
-    for (i, p) in PARAMETERS.iter().enumerate() {
+    for (i, p) in settings.bounds.iter().enumerate() {
         let fitted = fit.map_or_else(|| "-".to_string(), |f| format!("{:.6e}", f.values[i]));
+        let bounds = if p.lower == p.upper {
+            "held fixed".to_string()
+        } else {
+            format!("[{}, {}]", p.lower, p.upper)
+        };
         outln!(
             out,
-            "  {:<8} {:>22.6e} {:>22}",
+            "  {:<8} {:>14.6e} {:>14}   {bounds}",
             p.name,
             committed[i],
             fitted
@@ -299,6 +310,7 @@ fn json_report(
         .collect();
     json!({
         "sigma_rel": settings.sigma_rel,
+        "bounds": settings.bounds.iter().map(|p| json!({ "name": p.name, "lower": p.lower, "upper": p.upper })).collect::<Vec<_>>(),
         "committed": params(committed),
         "fit": fit.map(|f| json!({
             "values": params(&f.values),

@@ -17,11 +17,21 @@
 //! corners); it is zero at any physically sensible point. `C_L ≥ 0` and `decay ≥ 0` follow from
 //! the bounds (`cl1 ≥ 0`, `k_decay ≥ 0`).
 //!
+//! # The spin decay is held at Smits & Smith's law
+//! By default only the five C_D and C_L coefficients are fitted; `k_decay` is held at
+//! [`K_DECAY_SMITS_SMITH`], the one measured decay law the reference notes give. Carry, apex and
+//! landing angle barely constrain it: freed ([`FitSettings::free_decay`]), the fit runs it to its
+//! lower bound 0 (no spin decay at all, unphysical) and gains less than 1 in the objective, i.e.
+//! less than one standard deviation, while C_L's exponent absorbs the difference. See
+//! docs/components/aero.md.
+//!
 //! # Procedure
 //! [`Calibration::fit`]: a global pass with NLopt's CRS2-LM (controlled random search with local
 //! mutation) inside the bounds, seeded with a fixed seed so runs repeat, then a BOBYQA polish from
 //! the global point. The flight model is compiled once ([`Calibration::new`]) and every
-//! evaluation only overrides the six parameters through [`FlightModel::fly_with`].
+//! evaluation only overrides the six parameters through [`FlightModel::fly_with`]. The result
+//! does not depend on the seed: seeds 1, 2, 3 with 4000 global evaluations each land on the same
+//! point to 6 digits (the objective to 1e-9 relative).
 //!
 //! A flight that fails (the integrator gives up, the ball never lands) makes the objective
 //! [`FAILED_OBJECTIVE`] instead of an error: the optimiser only needs to learn that the point is
@@ -94,6 +104,16 @@ pub const PARAMETERS: [ParamSpec; 6] = [
 
 /// Number of fitted parameters.
 pub const N_PARAMS: usize = PARAMETERS.len();
+
+/// Index of `k_decay` in [`PARAMETERS`].
+pub const K_DECAY: usize = 5;
+
+/// Smits & Smith's (1994) spin decay in the calibrated form's terms: their loss of
+/// 0.0004 rpm/s per mph per rpm is decay = (0.0004 / 0.44704 m/s) V = 8.9477e-4 /m · V
+/// (1 mph = 0.44704 m/s exactly), and `decay = k_decay V/d` with the USGA diameter d = 42.67 mm
+/// gives k_decay = 8.9477e-4 · 0.04267 = 3.818e-5 (models/library/aero.toml,
+/// `GolfBallSmitsSmith1994`; the reference notes, section 5.4).
+pub const K_DECAY_SMITS_SMITH: f64 = 3.818e-5;
 
 /// Spin-ratio range where C_D must stay in [0.1, 0.5]: from below the driver's launch value
 /// (0.08) to above the wedge's late-flight value (≈ 0.5 at PW launch 0.46, growing as the ball
@@ -278,6 +298,23 @@ pub struct FitSettings {
     pub local_evals: u32,
     /// Relative tolerance on the parameters that stops the polish.
     pub xtol_rel: f64,
+    /// Box bounds of the parameters: [`PARAMETERS`], except that `k_decay` is held at
+    /// [`K_DECAY_SMITS_SMITH`] by default (see the module docs). A parameter with equal bounds
+    /// is held fixed.
+    pub bounds: [ParamSpec; N_PARAMS],
+}
+
+impl FitSettings {
+    /// The same settings with `k_decay` free within its physical bounds.
+    pub fn free_decay(mut self) -> Self {
+        self.bounds[K_DECAY] = PARAMETERS[K_DECAY];
+        self
+    }
+
+    /// `x` moved into the bounds (a fixed parameter gets its fixed value): a valid start.
+    pub fn clamp(&self, x: &[f64; N_PARAMS]) -> [f64; N_PARAMS] {
+        std::array::from_fn(|i| x[i].clamp(self.bounds[i].lower, self.bounds[i].upper))
+    }
 }
 
 impl Default for FitSettings {
@@ -288,6 +325,12 @@ impl Default for FitSettings {
             global_evals: 1500,
             local_evals: 600,
             xtol_rel: 1e-7,
+            bounds: {
+                let mut b = PARAMETERS;
+                b[K_DECAY].lower = K_DECAY_SMITS_SMITH;
+                b[K_DECAY].upper = K_DECAY_SMITS_SMITH;
+                b
+            },
         }
     }
 }
@@ -380,13 +423,13 @@ impl Calibration {
     }
 
     /// Runs the fit from `start` (a global CRS2-LM pass, then a BOBYQA polish; see the module
-    /// docs). `start` must be inside the bounds.
+    /// docs). `start` must be inside `settings.bounds` ([`FitSettings::clamp`] makes it so).
     pub fn fit(
         &self,
         start: &[f64; N_PARAMS],
         settings: &FitSettings,
     ) -> Result<Fit, CalibrateError> {
-        check_bounds(start)?;
+        check_bounds(start, &settings.bounds)?;
         let began = Instant::now();
         let evals = std::cell::Cell::new(0usize);
         let f = |x: &[f64], _grad: Option<&mut [f64]>, _: &mut ()| {
@@ -396,8 +439,8 @@ impl Calibration {
                 Err(_) => FAILED_OBJECTIVE,
             }
         };
-        let lower = PARAMETERS.map(|p| p.lower);
-        let upper = PARAMETERS.map(|p| p.upper);
+        let lower = settings.bounds.map(|p| p.lower);
+        let upper = settings.bounds.map(|p| p.upper);
         let mut x = *start;
         let mut status = [String::from("skipped"), String::new()];
         let mut global_objective = self.objective(start, settings.sigma_rel);
@@ -419,10 +462,19 @@ impl Calibration {
             settings.local_evals,
             settings.xtol_rel,
         )?;
-        // Initial steps: 5 % of each range, small enough to stay local to the global point.
-        let step: Vec<f64> = PARAMETERS
+        // Initial steps: 5 % of each range, small enough to stay local to the global point (a
+        // fixed parameter gets any positive step: NLopt rejects zero and ignores the dimension).
+        let step: Vec<f64> = settings
+            .bounds
             .iter()
-            .map(|p| 0.05 * (p.upper - p.lower))
+            .map(|p| {
+                let range = p.upper - p.lower;
+                if range > 0.0 {
+                    0.05 * range
+                } else {
+                    1.0
+                }
+            })
             .collect();
         opt.set_initial_step(&step).map_err(nlopt_error)?;
         let (s, objective) = run(&opt, &mut x);
@@ -471,8 +523,8 @@ fn nlopt_error(e: nlopt::FailState) -> CalibrateError {
 }
 
 /// Rejects a start outside the bounds (NLopt would fail with a bare "invalid args").
-fn check_bounds(x: &[f64; N_PARAMS]) -> Result<(), CalibrateError> {
-    for (v, p) in x.iter().zip(PARAMETERS) {
+fn check_bounds(x: &[f64; N_PARAMS], bounds: &[ParamSpec; N_PARAMS]) -> Result<(), CalibrateError> {
+    for (v, p) in x.iter().zip(bounds) {
         if !(v.is_finite() && *v >= p.lower && *v <= p.upper) {
             return Err(CalibrateError::BadParameters {
                 what: format!("{} = {v} is outside [{}, {}]", p.name, p.lower, p.upper),
