@@ -345,3 +345,28 @@ fn plot(out: &Path, x: &[f64], pos: &[Vec<f64>; 3], ang: &[Vec<f64>; 3]) -> Plot
     root.present()?;
     Ok(())
 }
+
+#[test]
+fn fairway_swing_reports_a_bad_swing_file_with_its_line_and_exit_code_1() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("late.toml");
+    let text = swing::TABLE1.replace("value = 0.771", "value = 0.9");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("W_off_back"))
+        .expect("W_off_back line")
+        + 1;
+    std::fs::write(&path, text).expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fairway"))
+        .args(["swing", "--swing"])
+        .arg(&path)
+        .output()
+        .expect("run fairway");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("late.toml:{line}:")), "{err}");
+    assert!(
+        err.contains("`W_off_back` = 0.9 is outside its bounds [0.4, 0.8]"),
+        "{err}"
+    );
+}

@@ -6,6 +6,7 @@ mod fit_aero;
 mod flight;
 mod output;
 mod simulate;
+mod swing;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,6 +39,9 @@ enum Command {
     /// Fit the calibrated ball's coefficients to launch-monitor averages and print the residuals
     /// of every aero model (docs/components/aero.md).
     FitAero(fit_aero::FitAeroArgs),
+    /// Swing the 6-DOF golfer (models/golf/golfer.toml) from address with a swing file's
+    /// generator timings: top of backswing, tempo, clubhead speed, lowest point, energy balance.
+    Swing(Box<swing::SwingArgs>),
 }
 
 /// A failure, classified for the exit code.
@@ -94,6 +98,20 @@ pub fn loader() -> Loader {
             "<built-in>/models/library/electrical.toml",
             include_str!("../../models/library/electrical.toml"),
         )
+        // The golfer (`fairway simulate "<built-in>/models/golf/golfer.toml"`), as
+        // fairway::golf::swing::swing_loader has it.
+        .embed(
+            fairway::golf::swing::GOLFER_MODEL,
+            include_str!("../../models/golf/golfer.toml"),
+        )
+        .embed(
+            fairway::golf::swing::CLUB_RIGID,
+            include_str!("../../models/golf/club_rigid.toml"),
+        )
+        .embed(
+            "<built-in>/models/library/actuators.toml",
+            include_str!("../../models/library/actuators.toml"),
+        )
 }
 
 /// The model file to use: the one given, or the built-in default.
@@ -126,6 +144,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
         Command::Flight(a) => flight::run(a),
+        Command::Swing(a) => swing::run(a),
         Command::FitAero(a) => fit_aero::run(a),
     };
     match result {

@@ -176,7 +176,10 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
 }
 
 /// Parses `--set NAME=VALUE` against the model's parameters.
-fn overrides(model: &CompiledModel, sets: &[String]) -> Result<Vec<(usize, f64)>, Failure> {
+pub(super) fn overrides(
+    model: &CompiledModel,
+    sets: &[String],
+) -> Result<Vec<(usize, f64)>, Failure> {
     let mut out = Vec::new();
     for s in sets {
         let (name, value) = s
