@@ -31,7 +31,7 @@
 //! the global point. The flight model is compiled once ([`Calibration::new`]) and every
 //! evaluation only overrides the six parameters through [`FlightModel::fly_with`]. The result
 //! does not depend on the seed: seeds 1, 2, 3 with 4000 global evaluations each land on the same
-//! point to 6 digits (the objective to 1e-9 relative).
+//! point to 5 digits (the objective to 1e-11 relative).
 //!
 //! A flight that fails (the integrator gives up, the ball never lands) makes the objective
 //! [`FAILED_OBJECTIVE`] instead of an error: the optimiser only needs to learn that the point is
