@@ -28,6 +28,7 @@ fn rz(a: f64) -> [[f64; 3]; 3] {
         [0.0, 0.0, 1.0],
     ]
 }
+#[allow(clippy::needless_range_loop)] // the textbook triple loop reads best
 fn mul(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
     let mut c = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -39,6 +40,7 @@ fn mul(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // i, j index two matrices (and names) at once
 fn euler_yxz_reads_back_the_rotation_sequence() {
     let (_, model) = compile("models/reference/euler_yxz.toml");
     let r = simulate(
