@@ -7,7 +7,7 @@ use std::path::Path;
 
 use fairway::golf::calibrate::{
     compare, load_shots, penalty, rms, weighted_sse, Calibration, ClubShot, FitSettings, K_DECAY,
-    K_DECAY_SMITS_SMITH, N_PARAMS,
+    K_DECAY_SMITS_SMITH, N_PARAMS, SMITS_SMITH_START,
 };
 use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
 
@@ -247,4 +247,18 @@ fn fit_aero_json_reports_every_model() {
     let model = FlightModel::new(AeroModel::Calibrated).unwrap();
     let r = rms(&compare(&model, &shots(), &[]).unwrap());
     assert!((models[0]["rms"]["carry_yd"].as_f64().unwrap() - r.carry_yd).abs() < 1e-12);
+}
+
+/// The whole default procedure (`fairway fit-aero`: CRS2-LM then BOBYQA from the Smits & Smith
+/// start, fixed seed) reproduces the committed coefficients exactly. ≈ 1800 evaluations: 15-30 s
+/// in a debug build, so not part of the default run: `cargo test --test calibrate -- --ignored`.
+#[test]
+#[ignore = "runs the full fit (15-30 s in a debug build)"]
+fn full_fit_reproduces_the_committed_coefficients() {
+    let cal = calibration();
+    let settings = FitSettings::default();
+    let fit = cal
+        .fit(&settings.clamp(&SMITS_SMITH_START), &settings)
+        .unwrap();
+    assert_eq!(fit.values, cal.committed());
 }

@@ -53,6 +53,10 @@ pub struct FitAeroArgs {
     /// Fit the spin decay k_decay too (by default it is held at Smits & Smith's law).
     #[arg(long)]
     free_decay: bool,
+    /// Start from the committed coefficients instead of the Smits & Smith linearisation (the
+    /// default start, which reproduces the committed values exactly).
+    #[arg(long)]
+    start_committed: bool,
 }
 
 /// One model's residuals on the data.
@@ -80,7 +84,14 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
     let fit = if a.no_fit {
         None
     } else {
-        Some(cal.fit(&settings.clamp(&committed), &settings)?)
+        Some({
+            let start = if a.start_committed {
+                committed
+            } else {
+                calibrate::SMITS_SMITH_START
+            };
+            cal.fit(&settings.clamp(&start), &settings)?
+        })
     };
     let mut rows = Vec::new();
     rows.push(row_of(

@@ -115,6 +115,13 @@ pub const K_DECAY: usize = 5;
 /// `GolfBallSmitsSmith1994`; the reference notes, section 5.4).
 pub const K_DECAY_SMITS_SMITH: f64 = 3.818e-5;
 
+/// The start of the fit: Smits & Smith (1994) linearised at Re = 1.5e5, the fit-free values the
+/// model file had before the fit. cd0 = 0.24 + 0.06 sin(0.3π) = 0.2885, cd_s = 0.18,
+/// cd_re = 1e5 · 0.06 π/2e5 · cos(0.3π) = 0.0554, cl1 = 0.54, cl_exp = 0.4,
+/// k_decay = [`K_DECAY_SMITS_SMITH`].
+pub const SMITS_SMITH_START: [f64; N_PARAMS] =
+    [0.2885, 0.18, 0.0554, 0.54, 0.4, K_DECAY_SMITS_SMITH];
+
 /// Spin-ratio range where C_D must stay in [0.1, 0.5]: from below the driver's launch value
 /// (0.08) to above the wedge's late-flight value (≈ 0.5 at PW launch 0.46, growing as the ball
 /// slows).
