@@ -10,7 +10,7 @@
 //!
 //! `J = Σ_clubs Σ_{q ∈ carry, apex, landing angle} ((q_sim − q_meas) / (σ_rel q_meas))² + P`
 //!
-//! with `σ_rel = 3 %` ([`FitSettings::sigma_rel`], the middle of TrackMan's ±3–5 %), so every
+//! with `σ_rel = 3 %` ([`FitSettings::sigma_rel`], the lower end of TrackMan's ±3–5 %), so every
 //! residual counts as a multiple of its own uncertainty. `P` is a quadratic penalty that keeps
 //! `C_D` inside [0.1, 0.5] at the corners of the (S, Re) box the data's flights visit
 //! ([`S_RANGE`], [`RE_RANGE`]; `C_D` is linear in both, so its extremes over the box are at the
@@ -295,7 +295,8 @@ pub fn rms(comparisons: &[Comparison]) -> Outcome {
 /// produced the committed coefficients.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitSettings {
-    /// Relative standard deviation of every measured value (0.03: TrackMan's ±3–5 %).
+    /// Relative standard deviation of every measured value (0.03: the lower end of TrackMan's
+    /// ±3–5 %).
     pub sigma_rel: f64,
     /// Seed of NLopt's random numbers (CRS2 is stochastic); fixed so runs repeat.
     pub seed: u64,
