@@ -204,9 +204,13 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
     let mut kept_eqs: Vec<ExprId> = Vec::new();
     let mut kept_algebraic: Vec<u32> = Vec::new();
     for b in &blocks {
+        // Each equation as written (aliases replaced) and with the earlier blocks' solutions
+        // substituted. Solvability is decided on the former, which stays small, and the results
+        // are substituted afterwards: deciding on the substituted form would walk ever larger
+        // expressions and make the reduction quadratic in model size.
+        let orig_res: Vec<ExprId> = b.eqs.iter().map(|e| residuals[e.index()].1).collect();
         let mut block_res: Vec<ExprId> = Vec::with_capacity(b.len());
-        for e in &b.eqs {
-            let r = residuals[e.index()].1;
+        for &r in &orig_res {
             let r = flat.arena.substitute(r, &mut |s| solution.get(&s).copied());
             block_res.push(r);
         }
@@ -214,7 +218,9 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         let mut solved = false;
         let mut torn: Vec<Symbol> = unknowns.clone();
         if opts.solve_explicit && b.is_scalar() {
-            if let Some(value) = explicit_solution(&mut flat.arena, block_res[0], unknowns[0]) {
+            if let Some(value) =
+                explicit_solution(&mut flat.arena, orig_res[0], unknowns[0], &solution)
+            {
                 solution.insert(unknowns[0], value);
                 solved = true;
                 torn.clear();
@@ -222,7 +228,7 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         } else if opts.solve_explicit {
             // An algebraic loop: tear it, solve what follows from the tearing variables, keep
             // the leftover equations as residuals in the tearing variables only.
-            let t = tear_block(&mut flat.arena, &block_res, &unknowns, &mut solution);
+            let t = tear_block(&mut flat.arena, &orig_res, &unknowns, &mut solution);
             solved = t.residuals.is_empty();
             kept_eqs.extend(t.residuals);
             torn = t.tearing_vars;
@@ -408,20 +414,48 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
 /// simulation (a non-zero constant, or an expression of parameters only). State-dependent
 /// coefficients (`cos(q)·a = …`) are left to the iterative solver, which copes with them passing
 /// through zero.
-fn explicit_solution(arena: &mut ExprArena, e: ExprId, u: Symbol) -> Option<ExprId> {
-    let sol = solve_linear(arena, e, u)?;
+///
+/// `e` is the equation before the solutions `known` of earlier unknowns are substituted (they do
+/// not contain `u`, so linearity in `u` is the same); the returned value and coefficient have them
+/// substituted.
+fn explicit_solution(
+    arena: &mut ExprArena,
+    e: ExprId,
+    u: Symbol,
+    known: &HashMap<Symbol, ExprId>,
+) -> Option<ExprId> {
+    let (value, coefficient) = linear_solution(arena, e, u, known)?;
     let params_only = arena
-        .symbols(sol.coefficient)
+        .symbols(coefficient)
         .iter()
         .all(|s| matches!(s, Symbol::Param(_)));
-    let nonzero = arena.as_const(sol.coefficient).is_none_or(|c| c != 0.0);
-    (params_only && nonzero).then_some(sol.value)
+    let nonzero = arena.as_const(coefficient).is_none_or(|c| c != 0.0);
+    (params_only && nonzero).then_some(value)
 }
 
-/// Whether `e = 0` is linear in `u` with a non-zero constant coefficient.
-fn constant_coefficient(arena: &mut ExprArena, e: ExprId, u: Symbol) -> bool {
-    solve_linear(arena, e, u)
-        .and_then(|sol| arena.as_const(sol.coefficient))
+/// `e = 0` solved for `u` as `(value, coefficient)`, with `known` substituted into both.
+fn linear_solution(
+    arena: &mut ExprArena,
+    e: ExprId,
+    u: Symbol,
+    known: &HashMap<Symbol, ExprId>,
+) -> Option<(ExprId, ExprId)> {
+    let sol = solve_linear(arena, e, u)?;
+    let value = arena.substitute(sol.value, &mut |s| known.get(&s).copied());
+    let coefficient = arena.substitute(sol.coefficient, &mut |s| known.get(&s).copied());
+    Some((value, coefficient))
+}
+
+/// Whether `e = 0` is linear in `u` with a non-zero constant coefficient (after substituting
+/// `known`).
+fn constant_coefficient(
+    arena: &mut ExprArena,
+    e: ExprId,
+    u: Symbol,
+    known: &HashMap<Symbol, ExprId>,
+) -> bool {
+    linear_solution(arena, e, u, known)
+        .and_then(|(_, c)| arena.as_const(c))
         .is_some_and(|c| c != 0.0)
 }
 
@@ -467,9 +501,11 @@ fn tear_block(
     for (i, vs) in vars_of.iter().enumerate() {
         for &c in vs {
             let key = (EqIdx(i as u32), c);
-            if let Some(value) = explicit_solution(arena, residuals[i], unknowns[c.index()]) {
+            if let Some(value) =
+                explicit_solution(arena, residuals[i], unknowns[c.index()], solution)
+            {
                 solutions.insert(key, value);
-                if constant_coefficient(arena, residuals[i], unknowns[c.index()]) {
+                if constant_coefficient(arena, residuals[i], unknowns[c.index()], solution) {
                     constant.insert(key);
                 }
             }
@@ -499,7 +535,7 @@ fn tear_block(
     // solved outright; the assigned unknowns are then re-expressed without the tearing variable.
     if let ([r], [u]) = (torn.residuals.as_slice(), torn.tearing_vars.as_slice()) {
         let (r, u) = (*r, *u);
-        if let Some(value) = explicit_solution(arena, r, u) {
+        if let Some(value) = explicit_solution(arena, r, u, &HashMap::new()) {
             for &(_, c) in &t.assignments {
                 let a = unknowns[c.index()];
                 let e = solution[&a];
