@@ -11,13 +11,14 @@
 //!   coordinates; the 1-D `Flange` of a joint axis comes from [`super::rotational`].
 //!
 //! Files: `connectors` (Frame), `bodies` (World, FixedTranslation, FixedRotation, Body), `joints`
-//! (Revolute, Universal), `forces` (WorldForce), `sensors` (position, velocity, rotation,
+//! (Revolute, Universal), `joints_free` (FreeJoint, Spherical: quaternion rotation), `forces` (WorldForce), `sensors` (position, velocity, rotation,
 //! Euler angles, angular velocity), `vec3` (text helpers for vector equations).
 
 pub mod bodies;
 pub mod connectors;
 pub mod forces;
 pub mod joints;
+pub mod joints_free;
 pub mod sensors;
 pub mod vec3;
 
@@ -33,6 +34,8 @@ pub fn register(lib: &mut Library) {
         bodies::body(),
         joints::revolute(),
         joints::universal(),
+        joints_free::free_joint(),
+        joints_free::spherical(),
         forces::world_force(),
         sensors::absolute_position(),
         sensors::absolute_velocity(),
