@@ -64,8 +64,9 @@ fn rodrigues(u: &V3, angle: f64) -> M3 {
     })
 }
 
-/// Rotation (body-to-parent) of a unit quaternion, scalar first (Shuster 1993, eq. 161
-/// transposed; independent of the engine's text).
+/// Rotation (body-to-parent) of a unit quaternion, scalar first: the Rodrigues matrix of
+/// `(cos(θ/2); sin(θ/2) u)` written in the quaternion's entries (independent of the engine's
+/// text, which builds the transpose divided by |Q|^2).
 fn quat_to_matrix(q: [f64; 4]) -> M3 {
     let [w, x, y, z] = q;
     [
@@ -200,8 +201,7 @@ fn spinning_body_in_free_fall_follows_the_parabola_and_the_torque_free_rotation(
         }
     }
     // The CoM moves about 8 m and the body turns about 40 rad in 2 s; at rtol = atol = 1e-10
-    // the integration error is far below these bounds (measured: see the report in
-    // docs/components/multibody.md), while a wrong lever arm, a missing Coriolis term or a
+    // the integration error is 5e-9 m and 8e-9 (measured), while a wrong lever arm, a missing Coriolis term or a
     // wrong quaternion sign would show at order 1e-2 or more.
     assert!(worst_c < 1e-7, "CoM off the parabola by {worst_c:e} m");
     assert!(

@@ -11,13 +11,15 @@
 //!
 //! Equations, in the order the evaluation needs them:
 //! 1. kinematics (Shuster 1993, "A survey of attitude representations", J. Astronaut. Sci.
-//!    41(4), eq. 306; Diebel 2006, "Representing attitude", eq. 109), with `w_rel` in body
-//!    coordinates: `der(Q) = 1/2 Q (x) (0, w_rel) + k_Q (1 - |Q|^2) Q`;
+//!    41(4); Diebel 2006, "Representing attitude", section 5), with the relative angular
+//!    velocity `wq` in body (frame_b) coordinates: `der(Q) = 1/2 Q (x) (0, wq) + k_Q (1 - |Q|^2) Q`;
 //! 2. the relative rotation `T` (frame_a to frame_b coordinates) from the normalised quaternion
 //!    `Q/|Q|`, written as the quadratic form divided by `|Q|^2`, so `T` is exactly orthogonal
 //!    whatever `|Q|` is;
-//! 3. frame_b's rotation, angular velocity and acceleration from frame_a's;
-//! 4. (FreeJoint only) the translation, resolved in frame_a;
+//! 3. frame_b's rotation, angular velocity and acceleration from frame_a's (`w_rel` is
+//!    resolved in world coordinates, see [`free_joint`]; the quaternion is driven by the same
+//!    vector in frame_b coordinates, `wq = R_b w_rel`);
+//! 4. (FreeJoint only) the translation, also world-resolved;
 //! 5. the loads: the joint transmits what its free directions cannot, nothing for a free joint.
 //!
 //! Norm handling: the exact solution of step 1 keeps `|Q| = 1` (the quaternion product term is
@@ -56,10 +58,10 @@ fn quaternion_kinematics(w: &V3) -> Vec<String> {
 }
 
 /// The frame_a-to-frame_b coordinate transform of the quaternion, `T = A(Q)^T / |Q|^2`, where
-/// `A(Q)` is the rotation (the columns are frame_b's axes in frame_a coordinates; Shuster 1993,
-/// eq. 161, transposed there because Shuster's matrix is the attitude, i.e. our `T`).
-/// For `Q = (cos(θ/2); sin(θ/2) u)` this is the transposed Rodrigues matrix of `vec3::
-/// rotation_to_child(u, θ)`.
+/// `A(Q)` is the rotation whose columns are frame_b's axes in frame_a coordinates (Diebel 2006,
+/// section 5, whose attitude matrix, like Shuster's, is our `T`). For `Q = (cos(θ/2);
+/// sin(θ/2) u)` this is `vec3::rotation_to_child(u, θ)`, the transposed Rodrigues matrix, so the
+/// two joint families agree on what a rotation means.
 fn quaternion_transform() -> M3 {
     let [q0, q1, q2, q3] = QUAT;
     let n = format!("({q0}^2 + {q1}^2 + {q2}^2 + {q3}^2)");
@@ -84,7 +86,7 @@ fn quaternion_transform() -> M3 {
 }
 
 /// Declarations and equations of the rotational part shared by both joints: the quaternion and
-/// relative angular velocity states, `k_Q`, `T`, `ww` and frame_b's `R`, `w` and `al`.
+/// relative angular velocity states, `k_Q`, `T`, `wq` and frame_b's `R`, `w` and `al`.
 fn rotational_part(d: ComponentDef) -> (ComponentDef, Vec<String>) {
     let mut d = d.parameter(
         "k_Q",
@@ -156,22 +158,22 @@ fn der_vec(name: &str) -> V3 {
 /// Connectors: `frame_a`, `frame_b` (Frame).
 /// Parameters: `k_Q` (1/s, default 1): quaternion norm stabilisation gain (module docs).
 /// Variables (states, whose `start` values are the initial conditions):
-/// `r_rel_*` (m) position of frame_b's origin relative to frame_a's, **frame_a coordinates**
-/// (world coordinates when frame_a is the `World`, as for Modelica's `FreeMotion` `r_rel_a`);
-/// `v_rel_*` (m/s) = `der(r_rel)`, frame_a coordinates; `Q_0..Q_3` (1) relative rotation
-/// quaternion, scalar first, default (1, 0, 0, 0), should start with `|Q| = 1`; `w_rel_*`
-/// (1/s) angular velocity of frame_b relative to frame_a, **frame_b coordinates**.
-/// Algebraic: `a_rel_*` (m/s^2) = `der(v_rel)`, `z_rel_*` (1/s^2) = `der(w_rel)` (the six
-/// accelerations the dynamics is torn on); `T_11..T_33` the relative rotation (frame_a to
-/// frame_b coordinates, `R_b = T R_a`); `d_*` (m), `dv_*` (m/s), `ww_*` (1/s): `r_rel`, `v_rel`,
-/// `w_rel` in world coordinates.
-/// Equations: the rotation as in the module docs; `r_b = r_a + d`, `v_b = v_a + w_a x d + dv`,
-/// `a_b = a_a + al_a x d + w_a x (w_a x d) + 2 w_a x dv + R_a^T a_rel` (relative motion in a
-/// rotating frame, e.g. Shabana, "Dynamics of Multibody Systems", 4th ed., section 2.6); no load
-/// passes: `f_b = 0`, `t_b = 0`, `f_a + f_b = 0`, `t_a + t_b = 0`. The zero loads at frame_b are
-/// the six equations that close the loop: given the accelerations, the body on frame_b
-/// computes the force and torque it needs (Newton-Euler), and they must be what the rest of the
-/// system applies at that frame.
+/// `r_rel_*` (m) = `r_b - r_a` and `v_rel_*` (m/s) = `der(r_rel)` = `v_b - v_a`, **world
+/// coordinates**; `Q_0..Q_3` (1) relative rotation quaternion, scalar first, default (1, 0, 0,
+/// 0), start it with `|Q| = 1`; `w_rel_*` (1/s) = `w_b - w_a`, **world coordinates**.
+/// Algebraic: `a_rel_*` (m/s^2) = `der(v_rel)`, `z_rel_*` (1/s^2) = `der(w_rel)`; `T_11..T_33`
+/// the relative rotation (frame_a to frame_b coordinates, `R_b = T R_a`); `wq_*` (1/s) the
+/// relative angular velocity in frame_b coordinates, `R_b w_rel`, which drives the quaternion.
+/// Why world coordinates for the velocity states: the time derivative of a world-resolved
+/// difference is the difference of the world-resolved derivatives, so `v_b = v_a + v_rel`,
+/// `a_b = a_a + a_rel`, `w_b = w_a + w_rel`, `al_b = al_a + z_rel` carry no transport or
+/// Coriolis terms and the six accelerations enter with unit coefficients, which the structural
+/// pipeline solves outright (resolved in frame_a or frame_b they would enter through `R`, a
+/// 3x3 block per vector left to the integrator).
+/// Equations: the rotation as in the module docs, the four sums above, `r_b = r_a + r_rel`;
+/// no load passes: `f_b = 0`, `t_b = 0`, `f_a + f_b = 0`, `t_a + t_b = 0`. The zero loads at
+/// frame_b close the dynamics: the body on frame_b must get the force and torque that the rest
+/// of the system applies at that frame, so its Newton-Euler equations give the accelerations.
 pub fn free_joint() -> ComponentDef {
     let d = ComponentDef::new(
         "FreeJoint",
@@ -218,8 +220,8 @@ pub fn free_joint() -> ComponentDef {
 ///
 /// Connectors: `frame_a`, `frame_b` (Frame).
 /// Parameters: `k_Q` (1/s, default 1), as for `FreeJoint`.
-/// Variables: `Q_0..Q_3` (1), `w_rel_*` (1/s) states, `z_rel_*` (1/s^2), `T_*`, `ww_*`, all
-/// as for `FreeJoint`.
+/// Variables: `Q_0..Q_3` (1), `w_rel_*` (1/s, world coordinates) states, `z_rel_*` (1/s^2),
+/// `T_*`, `wq_*`, all as for `FreeJoint`.
 /// Equations: the rotation as in the module docs, equal origin motion; the joint passes the
 /// force on (`f_a + f_b = 0`) but no torque: `t_b = 0`, `t_a + t_b = 0` (as Modelica.Mechanics.
 /// MultiBody.Joints.Spherical, MSL 4.0, with its states in the joint).
