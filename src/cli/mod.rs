@@ -3,6 +3,7 @@
 
 mod check;
 mod fit_aero;
+mod fit_swing;
 mod flight;
 mod output;
 mod simulate;
@@ -39,6 +40,9 @@ enum Command {
     /// Fit the calibrated ball's coefficients to launch-monitor averages and print the residuals
     /// of every aero model (docs/components/aero.md).
     FitAero(fit_aero::FitAeroArgs),
+    /// Calibrate the golfer's unpublished [P] parameters against the paper's swing (impact
+    /// 0.968 s, 164 km/h, 3:1 tempo) with the Table-1 timings fixed (docs/golf-model.md).
+    FitSwing(fit_swing::FitSwingArgs),
     /// Swing the 6-DOF golfer (models/golf/golfer.toml) from address with a swing file's
     /// generator timings: top of backswing, tempo, clubhead speed, lowest point, energy balance.
     Swing(Box<swing::SwingArgs>),
@@ -146,6 +150,7 @@ pub fn main() -> ExitCode {
         Command::Flight(a) => flight::run(a),
         Command::Swing(a) => swing::run(a),
         Command::FitAero(a) => fit_aero::run(a),
+        Command::FitSwing(a) => fit_swing::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

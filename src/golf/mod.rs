@@ -8,6 +8,7 @@ pub mod calibrate;
 pub mod flight;
 pub mod launch;
 pub mod swing;
+pub mod swing_calibrate;
 
 pub use flight::{AeroModel, FlightError, FlightModel, FlightResult};
 pub use launch::{Air, Launch, LogProfile};

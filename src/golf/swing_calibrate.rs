@@ -1,0 +1,563 @@
+//! Calibrating the golfer's unpublished ([P]) parameters against the swing the paper reports.
+//!
+//! McNally & McPhee (2018) publish the optimal generator timings (Table 1) and the outcome of
+//! that swing (section 3): impact at t = 0.968 s, clubhead 164 km/h at impact, a ≈ 3:1 tempo,
+//! the ball teed far forward and as high as a 4 in (101.6 mm) tee allows. They do not publish
+//! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (notes 1.2,
+//! 10). This module fits those [P] values ([`PARAMETERS`]) so that the golfer, swung with the
+//! paper's Table-1 timings held **fixed**, reproduces the paper's outcome.
+//!
+//! # Impact
+//! The model has no ball. Its impact is defined as the first instant **after the clubhead's
+//! lowest point** at which the face centre rises to [`TEE_REACH_M`] = 101.6 mm: the paper's ball
+//! was teed "as high as possible" within a 4 in tee's reach, and its attack angle was +11.9°
+//! (the head rising), so impact is on the way up, not at or before the lowest point. If the
+//! lowest point is itself above the tee's reach, the swing would miss; impact is then taken at
+//! the lowest point (where the two definitions meet, so the objective stays continuous) and the
+//! height residual says how far the head passes above the tee. Times and speeds at impact are
+//! interpolated linearly between the 1 ms samples.
+//!
+//! # Objective
+//! `J = Σ_k (r_k)²` over four residuals ([`Residuals`]), each a multiple of its σ
+//! ([`Sigmas`]): impact speed − 164 km/h, impact time − 0.968 s, tempo − 3 (backswing : top to
+//! impact), and the lowest point's distance outside [0, 101.6 mm] (zero inside: below the ground
+//! the head would hit it, above the tee's reach it would miss the ball). Because the lowest point
+//! is the minimum over the whole run after the top, a non-negative lowest point also means the
+//! head never goes below the ground in the downswing.
+//!
+//! # Procedure
+//! [`SwingCalibration::fit`]: optionally a short global CRS2-LM pass (fixed seed), then a BOBYQA
+//! polish, both inside the bounds. The golfer is compiled once; every evaluation is one swing
+//! with the [P] values set through parameter overrides (dependent parameters, e.g. the address
+//! wrist angle from `z_face_address`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
+
+use std::time::Instant;
+
+use nlopt::{Algorithm, Nlopt, Target};
+use serde::Serialize;
+
+use super::swing::{Swing, SwingError, SwingFile, SwingModel};
+
+/// The paper's clubhead speed at impact: 164 km/h (seed section 3), m/s.
+pub const TARGET_IMPACT_SPEED_MPS: f64 = 164.0 / 3.6;
+/// The paper's impact time from address, s (seed section 3).
+pub const TARGET_IMPACT_TIME_S: f64 = 0.968;
+/// The paper's tempo, backswing : downswing (seed section 2.2, "a realistic 3:1 tempo").
+pub const TARGET_TEMPO: f64 = 3.0;
+/// Highest reach of a 4 in tee, m (seed section 2.3: 101.6 mm).
+pub const TEE_REACH_M: f64 = 0.1016;
+/// The paper's attack angle at impact, degrees (reported beside ours, not fitted: it belongs to
+/// the paper's flexible club).
+pub const PAPER_ATTACK_ANGLE_DEG: f64 = 11.9;
+
+/// Stop time of every calibration swing, s (as `fairway swing`: past the paper's impact).
+pub const T_END: f64 = 1.1;
+/// Output spacing, s (the metrics refine extremes between samples).
+pub const DT: f64 = 1e-3;
+/// Objective value of a point whose swing failed or has no impact.
+pub const FAILED_OBJECTIVE: f64 = 1e9;
+
+/// A free [P] parameter of the golfer model and its plausible range (SI units).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SwingParam {
+    /// Top-level parameter name in models/golf/golfer.toml.
+    pub name: &'static str,
+    /// Lower bound (SI).
+    pub lower: f64,
+    /// Upper bound (SI).
+    pub upper: f64,
+}
+
+/// Number of fitted parameters.
+pub const N_PARAMS: usize = 10;
+
+/// The fitted [P] parameters, in the order of every value array of this module. Ranges (the
+/// reasoning is in docs/golf-model.md, "Calibration against the paper's swing"):
+/// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength (notes 1.2:
+///   shoulder horizontal adduction 80-120, arm rotation 40-60, two wrists about 40, widened by
+///   about a third both ways for a strong elite golfer or a weak one);
+/// - `wmax_*` (rad/s): ω_max must exceed an elite swing's peak joint speed (notes 1.2: lead arm
+///   15-18, wrist release 25-35 rad/s) or the generator gives no torque near impact; ranges from
+///   about 1.4 to 3 times those peaks: shoulder and arm 25-55, wrist 45-100;
+/// - `Gamma` 3-4: between the seed's Figure-2 example (3) and Hill's a/F₀ = 0.25 (4), notes 1.2;
+/// - `tau_act` 20-60 ms: around the verified τ_deact = 40 ms;
+/// - `spine_tilt` 32-45°: forward bend at a driver address (notes 10 item 6 propose 40°);
+/// - `z_face_address` 20-40 mm: a driver soled behind the ball (its face centre about 30 mm
+///   above the sole), grounded or hovered by a centimetre. (The face's toe and progression
+///   offsets put the actual address height about 39 mm higher.)
+pub const PARAMETERS: [SwingParam; N_PARAMS] = [
+    SwingParam {
+        name: "T_s",
+        lower: 60.0,
+        upper: 140.0,
+    },
+    SwingParam {
+        name: "Tm_arm",
+        lower: 30.0,
+        upper: 80.0,
+    },
+    SwingParam {
+        name: "Tm_wrist",
+        lower: 25.0,
+        upper: 60.0,
+    },
+    SwingParam {
+        name: "wmax_shoulder",
+        lower: 25.0,
+        upper: 55.0,
+    },
+    SwingParam {
+        name: "wmax_arm",
+        lower: 25.0,
+        upper: 55.0,
+    },
+    SwingParam {
+        name: "wmax_wrist",
+        lower: 45.0,
+        upper: 100.0,
+    },
+    SwingParam {
+        name: "Gamma",
+        lower: 3.0,
+        upper: 4.0,
+    },
+    SwingParam {
+        name: "tau_act",
+        lower: 0.020,
+        upper: 0.060,
+    },
+    SwingParam {
+        name: "spine_tilt",
+        lower: 32.0 * DEG,
+        upper: 45.0 * DEG,
+    },
+    SwingParam {
+        name: "z_face_address",
+        lower: 0.02,
+        upper: 0.04,
+    },
+];
+
+/// The start of the fit: the golfer file's values before this calibration (notes 1.2 and 10:
+/// T_s 100, arm 50, wrist 40 N m; ω_max 40, 40, 60 rad/s; Γ 3; τ_act 40 ms; spine tilt 40°;
+/// face centre 30 mm above the ground at address), so `fairway fit-swing` reproduces the
+/// committed values from where they were proposed.
+pub const PRE_CALIBRATION_START: [f64; N_PARAMS] = [
+    100.0,
+    50.0,
+    40.0,
+    40.0,
+    40.0,
+    60.0,
+    3.0,
+    0.040,
+    40.0 * DEG,
+    0.03,
+];
+
+/// One degree in radians.
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Standard deviations that scale the residuals (docs/golf-model.md gives the reasons).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sigmas {
+    /// Impact speed, m/s (0.5: the paper's 164 km/h is given to ±0.5 km/h = 0.14 m/s; the
+    /// rigid club here instead of the paper's flexible one is worth a few tenths more).
+    pub speed_mps: f64,
+    /// Impact time, s (0.005: five output samples; the paper's impact instant depends on where
+    /// its optimiser put the ball, a few ms either way).
+    pub time_s: f64,
+    /// Tempo (0.15: "≈ 3:1" is a round number, and its nearest rounder neighbours 2.5 and 3.5
+    /// bound it to ±0.25, whose uniform spread has σ = 0.25/√3 ≈ 0.15; the paper does not say
+    /// how it times the top of the backswing).
+    pub tempo: f64,
+    /// Lowest-point height outside the tee's reach, m (0.01: a centimetre).
+    pub height_m: f64,
+}
+
+impl Default for Sigmas {
+    fn default() -> Self {
+        Self {
+            speed_mps: 0.5,
+            time_s: 0.005,
+            tempo: 0.15,
+            height_m: 0.01,
+        }
+    }
+}
+
+/// What the fit compares with the paper, for one swing.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SwingOutcome {
+    /// Top of the backswing, s (docs/golf-model.md section 6).
+    pub top_s: f64,
+    /// Impact (module doc), s.
+    pub impact_time_s: f64,
+    /// Face-centre speed at impact, m/s.
+    pub impact_speed_mps: f64,
+    /// Face-centre height at impact, m (the tee's reach unless the head never gets that low).
+    pub impact_height_m: f64,
+    /// Attack angle at impact: the face centre's velocity above the horizontal, degrees.
+    pub attack_angle_deg: f64,
+    /// Whether the head reached the tee's reach after the lowest point (otherwise impact is the
+    /// lowest point).
+    pub on_tee: bool,
+    /// Backswing : downswing with the downswing ending at impact.
+    pub tempo: f64,
+    /// Time of the lowest point after the top, s.
+    pub lowest_time_s: f64,
+    /// Face-centre height there, m.
+    pub lowest_height_m: f64,
+    /// Lowest face-centre height from address to the top (the takeaway), m.
+    pub takeaway_min_height_m: f64,
+    /// Largest clubhead speed, m/s.
+    pub peak_speed_mps: f64,
+}
+
+/// The residuals of the objective, each in units of its σ.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Residuals {
+    /// (impact speed − 164 km/h) / σ.
+    pub speed: f64,
+    /// (impact time − 0.968 s) / σ.
+    pub time: f64,
+    /// (tempo − 3) / σ.
+    pub tempo: f64,
+    /// Distance of the lowest point outside [0, 101.6 mm] / σ (signed: > 0 above the tee's
+    /// reach, < 0 below the ground).
+    pub height: f64,
+}
+
+impl Residuals {
+    /// The four residuals of `o` with `s`.
+    pub fn of(o: &SwingOutcome, s: &Sigmas) -> Self {
+        let z = o.lowest_height_m;
+        let outside = (z - TEE_REACH_M).max(0.0) + z.min(0.0);
+        Self {
+            speed: (o.impact_speed_mps - TARGET_IMPACT_SPEED_MPS) / s.speed_mps,
+            time: (o.impact_time_s - TARGET_IMPACT_TIME_S) / s.time_s,
+            tempo: (o.tempo - TARGET_TEMPO) / s.tempo,
+            height: outside / s.height_m,
+        }
+    }
+
+    /// The objective: the sum of squares.
+    pub fn objective(&self) -> f64 {
+        self.speed.powi(2) + self.time.powi(2) + self.tempo.powi(2) + self.height.powi(2)
+    }
+}
+
+/// Why a calibration could not run or a swing could not be scored.
+#[derive(Debug, thiserror::Error)]
+pub enum SwingCalibrateError {
+    /// The golfer did not compile or a swing failed.
+    #[error(transparent)]
+    Swing(#[from] SwingError),
+    /// A fitted parameter is not a parameter of the golfer model.
+    #[error("the golfer model has no parameter `{name}` (models/golf/golfer.toml)")]
+    MissingParameter {
+        /// The name.
+        name: &'static str,
+    },
+    /// A recorded variable the impact needs is missing.
+    #[error("the golfer model records no variable `{name}`")]
+    MissingVariable {
+        /// The name.
+        name: &'static str,
+    },
+    /// A start outside the bounds, or NLopt refusing a setting.
+    #[error("bad fit input: {what}")]
+    BadInput {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// Settings of [`SwingCalibration::fit`]; the defaults are `fairway fit-swing`'s.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FitSettings {
+    /// Residual scales.
+    pub sigmas: Sigmas,
+    /// Evaluations of the optional global CRS2-LM pass (0: none).
+    pub global_evals: u32,
+    /// Evaluations of the BOBYQA polish.
+    pub local_evals: u32,
+    /// Relative parameter tolerance that stops BOBYQA.
+    pub xtol_rel: f64,
+    /// BOBYQA's initial step as a fraction of each parameter's range.
+    pub step_fraction: f64,
+    /// Seed of the global pass.
+    pub seed: u64,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            sigmas: Sigmas::default(),
+            global_evals: 0,
+            local_evals: 150,
+            xtol_rel: 1e-4,
+            step_fraction: 0.1,
+            seed: 20_180_243, // the paper's article number, Proceedings 2(6), 243
+        }
+    }
+}
+
+/// What a fit found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Fit {
+    /// Fitted values, in the order of [`PARAMETERS`] (SI).
+    pub values: [f64; N_PARAMS],
+    /// The objective there.
+    pub objective: f64,
+    /// The objective at the start.
+    pub start_objective: f64,
+    /// Swings simulated.
+    pub evaluations: usize,
+    /// NLopt's stop reasons (global, local).
+    pub status: [String; 2],
+    /// Wall time, s.
+    pub seconds: f64,
+}
+
+/// The compiled golfer, the swing whose timings stay fixed, and the fitted parameters' slots.
+#[derive(Clone, Debug)]
+pub struct SwingCalibration {
+    model: SwingModel,
+    swing: SwingFile,
+    slots: [usize; N_PARAMS],
+    head_z: usize,
+    head_v: [usize; 3],
+}
+
+impl SwingCalibration {
+    /// Uses `model` swung with `swing`'s timings (the paper's: `swing::table1()`).
+    pub fn new(model: SwingModel, swing: SwingFile) -> Result<Self, SwingCalibrateError> {
+        let c = model.compiled();
+        let mut slots = [0; N_PARAMS];
+        for (slot, p) in slots.iter_mut().zip(PARAMETERS) {
+            *slot = c
+                .param_index(p.name)
+                .ok_or(SwingCalibrateError::MissingParameter { name: p.name })?;
+        }
+        let var = |name: &'static str| {
+            c.var_index(name)
+                .ok_or(SwingCalibrateError::MissingVariable { name })
+        };
+        let head_z = var("head_pos.r_z")?;
+        let head_v = [
+            var("head_vel.v_x")?,
+            var("head_vel.v_y")?,
+            var("head_vel.v_z")?,
+        ];
+        Ok(Self {
+            model,
+            swing,
+            slots,
+            head_z,
+            head_v,
+        })
+    }
+
+    /// The values in the compiled golfer file (its defaults), in the order of [`PARAMETERS`].
+    pub fn committed(&self) -> [f64; N_PARAMS] {
+        let p = self.model.compiled().default_parameters();
+        self.slots.map(|k| p[k])
+    }
+
+    /// The parameter overrides that set the fitted parameters to `values`.
+    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> [(usize, f64); N_PARAMS] {
+        std::array::from_fn(|i| (self.slots[i], values[i]))
+    }
+
+    /// Swings the golfer with `values` and the fixed timings.
+    pub fn swing(&self, values: &[f64; N_PARAMS]) -> Result<Swing, SwingCalibrateError> {
+        Ok(self
+            .model
+            .simulate(&self.swing, T_END, DT, &self.overrides(values))?)
+    }
+
+    /// The outcome of a simulated swing (impact as in the module doc).
+    pub fn outcome(&self, s: &Swing) -> SwingOutcome {
+        let t = &s.result.times;
+        let row = |k: usize, j: usize| s.result.rows[k][j];
+        let m = &s.metrics;
+        let z: Vec<f64> = (0..t.len()).map(|k| row(k, self.head_z)).collect();
+        let top = t.partition_point(|&x| x <= m.top_of_backswing_s);
+        let takeaway_min_height_m = z[..top].iter().copied().fold(f64::INFINITY, f64::min);
+        let low = t.partition_point(|&x| x <= m.lowest_time_s);
+        // First sample at or above the tee's reach after the lowest point; impact between it
+        // and the one before.
+        let crossing = if m.lowest_height_m < TEE_REACH_M {
+            (low.max(1)..t.len()).find(|&k| z[k] >= TEE_REACH_M && z[k - 1] < TEE_REACH_M)
+        } else {
+            None
+        };
+        let (time, w) = match crossing {
+            Some(k) => {
+                let f = (TEE_REACH_M - z[k - 1]) / (z[k] - z[k - 1]);
+                (t[k - 1] + f * (t[k] - t[k - 1]), Some((k, f)))
+            }
+            None => (m.lowest_time_s, None),
+        };
+        let v: [f64; 3] = match w {
+            Some((k, f)) => self
+                .head_v
+                .map(|j| row(k - 1, j) + f * (row(k, j) - row(k - 1, j))),
+            None => {
+                let k = low.min(t.len() - 1);
+                self.head_v.map(|j| row(k, j))
+            }
+        };
+        let horizontal = v[0].hypot(v[1]);
+        SwingOutcome {
+            top_s: m.top_of_backswing_s,
+            impact_time_s: time,
+            impact_speed_mps: (horizontal * horizontal + v[2] * v[2]).sqrt(),
+            impact_height_m: if w.is_some() {
+                TEE_REACH_M
+            } else {
+                m.lowest_height_m
+            },
+            attack_angle_deg: v[2].atan2(horizontal).to_degrees(),
+            on_tee: w.is_some(),
+            tempo: m.top_of_backswing_s / (time - m.top_of_backswing_s),
+            lowest_time_s: m.lowest_time_s,
+            lowest_height_m: m.lowest_height_m,
+            takeaway_min_height_m,
+            peak_speed_mps: m.peak_speed_mps,
+        }
+    }
+
+    /// The swing's outcome with `values`.
+    pub fn evaluate(&self, values: &[f64; N_PARAMS]) -> Result<SwingOutcome, SwingCalibrateError> {
+        Ok(self.outcome(&self.swing(values)?))
+    }
+
+    /// The objective at `values` ([`FAILED_OBJECTIVE`] if the swing fails).
+    pub fn objective(&self, values: &[f64; N_PARAMS], sigmas: &Sigmas) -> f64 {
+        match self.evaluate(values) {
+            Ok(o) => {
+                let j = Residuals::of(&o, sigmas).objective();
+                if j.is_finite() {
+                    j
+                } else {
+                    FAILED_OBJECTIVE
+                }
+            }
+            Err(_) => FAILED_OBJECTIVE,
+        }
+    }
+
+    /// Fits from `start` (inside the bounds of [`PARAMETERS`]; see the module doc).
+    pub fn fit(
+        &self,
+        start: &[f64; N_PARAMS],
+        settings: &FitSettings,
+    ) -> Result<Fit, SwingCalibrateError> {
+        check_bounds(start)?;
+        let began = Instant::now();
+        let evals = std::cell::Cell::new(0usize);
+        let f = |x: &[f64], _grad: Option<&mut [f64]>, _: &mut ()| {
+            evals.set(evals.get() + 1);
+            match <&[f64; N_PARAMS]>::try_from(x) {
+                Ok(v) => self.objective(v, &settings.sigmas),
+                Err(_) => FAILED_OBJECTIVE,
+            }
+        };
+        let lower = PARAMETERS.map(|p| p.lower);
+        let upper = PARAMETERS.map(|p| p.upper);
+        let start_objective = self.objective(start, &settings.sigmas);
+        let mut x = *start;
+        let mut best = start_objective;
+        let mut status = [String::from("skipped"), String::new()];
+        if settings.global_evals > 0 {
+            Nlopt::<fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64, ()>::srand_seed(Some(
+                settings.seed,
+            ));
+            let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
+            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0)?;
+            let mut g = x;
+            let (s, j) = run(&opt, &mut g);
+            status[0] = s;
+            // CRS2 may end worse than the start it was given; keep the better point.
+            if j < best {
+                x = g;
+                best = j;
+            }
+        }
+        let mut opt = Nlopt::new(Algorithm::Bobyqa, N_PARAMS, &f, Target::Minimize, ());
+        configure(
+            &mut opt,
+            &lower,
+            &upper,
+            settings.local_evals,
+            settings.xtol_rel,
+        )?;
+        let step = PARAMETERS.map(|p| settings.step_fraction * (p.upper - p.lower));
+        opt.set_initial_step(&step).map_err(nlopt_error)?;
+        let mut l = x;
+        let (s, j) = run(&opt, &mut l);
+        status[1] = s;
+        if j <= best {
+            x = l;
+            best = j;
+        }
+        Ok(Fit {
+            values: x,
+            objective: best,
+            start_objective,
+            evaluations: evals.get(),
+            status,
+            seconds: began.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// `x` moved into the bounds of [`PARAMETERS`].
+pub fn clamp(x: &[f64; N_PARAMS]) -> [f64; N_PARAMS] {
+    std::array::from_fn(|i| x[i].clamp(PARAMETERS[i].lower, PARAMETERS[i].upper))
+}
+
+fn check_bounds(x: &[f64; N_PARAMS]) -> Result<(), SwingCalibrateError> {
+    for (v, p) in x.iter().zip(PARAMETERS) {
+        if !(v.is_finite() && *v >= p.lower && *v <= p.upper) {
+            return Err(SwingCalibrateError::BadInput {
+                what: format!("{} = {v} is outside [{}, {}]", p.name, p.lower, p.upper),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Sets bounds, the evaluation budget and the tolerance of one NLopt pass.
+fn configure<F: nlopt::ObjFn<()>>(
+    opt: &mut Nlopt<F, ()>,
+    lower: &[f64],
+    upper: &[f64],
+    max_evals: u32,
+    xtol_rel: f64,
+) -> Result<(), SwingCalibrateError> {
+    opt.set_lower_bounds(lower).map_err(nlopt_error)?;
+    opt.set_upper_bounds(upper).map_err(nlopt_error)?;
+    opt.set_maxeval(max_evals).map_err(nlopt_error)?;
+    if xtol_rel > 0.0 {
+        opt.set_xtol_rel(xtol_rel).map_err(nlopt_error)?;
+    }
+    Ok(())
+}
+
+/// Runs one pass; NLopt's failure states (round-off limit, forced stop) still leave its best
+/// point in `x`, so they are reported, not raised.
+fn run<F: nlopt::ObjFn<()>>(opt: &Nlopt<F, ()>, x: &mut [f64; N_PARAMS]) -> (String, f64) {
+    match opt.optimize(x) {
+        Ok((s, j)) => (format!("{s:?}"), j),
+        Err((s, j)) => (format!("{s:?}"), j),
+    }
+}
+
+fn nlopt_error(e: nlopt::FailState) -> SwingCalibrateError {
+    SwingCalibrateError::BadInput {
+        what: format!("NLopt refused a setting: {e:?}"),
+    }
+}
