@@ -531,23 +531,111 @@ fn tear_block(
             .collect(),
         tearing_vars: t.tearing_vars.iter().map(|c| unknowns[c.index()]).collect(),
     };
-    // A loop torn down to one unknown whose residual is linear in it (every linear network) is
-    // solved outright; the assigned unknowns are then re-expressed without the tearing variable.
-    if let ([r], [u]) = (torn.residuals.as_slice(), torn.tearing_vars.as_slice()) {
-        let (r, u) = (*r, *u);
-        if let Some(value) = explicit_solution(arena, r, u, &HashMap::new()) {
-            for &(_, c) in &t.assignments {
-                let a = unknowns[c.index()];
-                let e = solution[&a];
-                let e = arena.substitute(e, &mut |s| (s == u).then_some(value));
-                solution.insert(a, e);
-            }
-            solution.insert(u, value);
-            torn.residuals.clear();
-            torn.tearing_vars.clear();
+    // A loop torn down to at most three unknowns whose residuals are linear in them with a
+    // parameter-only coefficient matrix (every linear network; a body's Euler equations with a
+    // constant inertia) is solved outright by Cramer's rule; the assigned unknowns are then
+    // re-expressed without the tearing variables.
+    if let Some(values) = solve_small_linear(arena, &torn.residuals, &torn.tearing_vars) {
+        let map: HashMap<Symbol, ExprId> = torn
+            .tearing_vars
+            .iter()
+            .copied()
+            .zip(values.iter().copied())
+            .collect();
+        for &(_, c) in &t.assignments {
+            let a = unknowns[c.index()];
+            let e = solution[&a];
+            let e = arena.substitute(e, &mut |s| map.get(&s).copied());
+            solution.insert(a, e);
         }
+        solution.extend(map);
+        torn.residuals.clear();
+        torn.tearing_vars.clear();
     }
     torn
+}
+
+/// Largest linear system solved symbolically (Cramer's rule grows as n!; beyond 3 the
+/// expressions are no cheaper than a numeric solve by the integrator's Newton iteration).
+const MAX_SYMBOLIC_LINEAR: usize = 3;
+
+/// Solves `residuals = 0` for `unknowns` when the system is linear in them with a coefficient
+/// matrix of parameters and constants only (so it cannot become singular during a simulation)
+/// and at most [`MAX_SYMBOLIC_LINEAR`] unknowns; returns the values in the order of `unknowns`.
+fn solve_small_linear(
+    arena: &mut ExprArena,
+    residuals: &[ExprId],
+    unknowns: &[Symbol],
+) -> Option<Vec<ExprId>> {
+    let n = unknowns.len();
+    if n == 0 || n > MAX_SYMBOLIC_LINEAR || residuals.len() != n {
+        return None;
+    }
+    // r_i = sum_j A_ij u_j + b_i.
+    let mut a = vec![vec![arena.constant(0.0); n]; n];
+    for (i, &r) in residuals.iter().enumerate() {
+        let present = arena.symbols(r);
+        for (j, &u) in unknowns.iter().enumerate() {
+            if !present.contains(&u) {
+                continue;
+            }
+            let sol = solve_linear(arena, r, u)?;
+            let params_only = arena
+                .symbols(sol.coefficient)
+                .iter()
+                .all(|s| matches!(s, Symbol::Param(_)));
+            if !params_only {
+                return None;
+            }
+            a[i][j] = sol.coefficient;
+        }
+    }
+    let zero = arena.constant(0.0);
+    let b: Vec<ExprId> = residuals
+        .iter()
+        .map(|&r| {
+            let b = arena.substitute(r, &mut |s| unknowns.contains(&s).then_some(zero));
+            arena.neg(b)
+        })
+        .collect();
+    let det = determinant(arena, &a);
+    if arena.as_const(det) == Some(0.0) {
+        return None;
+    }
+    // Cramer: u_j = det(A with column j replaced by -b) / det(A).
+    let mut values = Vec::with_capacity(n);
+    for j in 0..n {
+        let mut aj = a.clone();
+        for i in 0..n {
+            aj[i][j] = b[i];
+        }
+        let dj = determinant(arena, &aj);
+        values.push(arena.div(dj, det));
+    }
+    Some(values)
+}
+
+/// Determinant of a 1x1, 2x2 or 3x3 matrix of expressions (cofactor expansion).
+fn determinant(arena: &mut ExprArena, m: &[Vec<ExprId>]) -> ExprId {
+    let mut det2 = |arena: &mut ExprArena, a: ExprId, b: ExprId, c: ExprId, d: ExprId| {
+        let ad = arena.mul(a, d);
+        let bc = arena.mul(b, c);
+        arena.sub(ad, bc)
+    };
+    match m.len() {
+        1 => m[0][0],
+        2 => det2(arena, m[0][0], m[0][1], m[1][0], m[1][1]),
+        _ => {
+            let c0 = det2(arena, m[1][1], m[1][2], m[2][1], m[2][2]);
+            let c1 = det2(arena, m[1][0], m[1][2], m[2][0], m[2][2]);
+            let c2 = det2(arena, m[1][0], m[1][1], m[2][0], m[2][1]);
+            let t0 = arena.mul(m[0][0], c0);
+            let t1 = arena.mul(m[0][1], c1);
+            let t2 = arena.mul(m[0][2], c2);
+            let s = arena.sub(t0, t1);
+            arena.add(s, t2)
+        }
+    }
 }
 
 /// Replaces aliases by their representatives in `e`.
