@@ -617,7 +617,7 @@ fn solve_small_linear(
 
 /// Determinant of a 1x1, 2x2 or 3x3 matrix of expressions (cofactor expansion).
 fn determinant(arena: &mut ExprArena, m: &[Vec<ExprId>]) -> ExprId {
-    let mut det2 = |arena: &mut ExprArena, a: ExprId, b: ExprId, c: ExprId, d: ExprId| {
+    let det2 = |arena: &mut ExprArena, a: ExprId, b: ExprId, c: ExprId, d: ExprId| {
         let ad = arena.mul(a, d);
         let bc = arena.mul(b, c);
         arena.sub(ad, bc)

@@ -18,6 +18,27 @@ pub struct Inputs {
     pub ws: Workspace,
 }
 
+impl Inputs {
+    /// Runs `f` with the scratch and the evaluation point `(t, y, yp)` built from these
+    /// parameters and modes (one place that splits the borrows, for every callback).
+    fn at<R>(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        f: impl FnOnce(&mut Workspace, &Point<'_>) -> R,
+    ) -> R {
+        let at = Point {
+            t,
+            y,
+            yp,
+            p: &self.p,
+            modes: &self.modes,
+        };
+        f(&mut self.ws, &at)
+    }
+}
+
 fn finite(out: &[f64]) -> Result<(), CallbackError> {
     // A non-finite residual asks the integrator to retry with a smaller step; if it persists,
     // the integrator reports a residual failure at that time.
@@ -48,15 +69,8 @@ impl DaeSystem for DaeAdapter<'_> {
         yp: &[f64],
         out: &mut [f64],
     ) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp,
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model.residual(&mut i.ws, &at, out);
+        let m = self.model;
+        self.inputs.at(t, y, yp, |ws, at| m.residual(ws, at, out));
         finite(out)
     }
 
@@ -72,16 +86,10 @@ impl DaeSystem for DaeAdapter<'_> {
         yp: &[f64],
         jac: &mut DenseMatMut<'_>,
     ) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp,
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model
-            .jacobian_dense(&mut i.ws, &at, cj, jac.as_col_major_mut());
+        let m = self.model;
+        self.inputs.at(t, y, yp, |ws, at| {
+            m.jacobian_dense(ws, at, cj, jac.as_col_major_mut())
+        });
         finite(jac.as_col_major())
     }
 
@@ -96,15 +104,8 @@ impl DaeSystem for DaeAdapter<'_> {
         yp: &[f64],
         out: &mut [f64],
     ) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp,
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model.roots(&mut i.ws, &at, out);
+        let m = self.model;
+        self.inputs.at(t, y, yp, |ws, at| m.roots(ws, at, out));
         Ok(())
     }
 }
@@ -123,15 +124,8 @@ impl OdeSystem for OdeAdapter<'_> {
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp: &[],
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model.rhs(&mut i.ws, &at, ydot);
+        let m = self.model;
+        self.inputs.at(t, y, &[], |ws, at| m.rhs(ws, at, ydot));
         finite(ydot)
     }
 
@@ -146,16 +140,10 @@ impl OdeSystem for OdeAdapter<'_> {
         _fy: &[f64],
         jac: &mut DenseMatMut<'_>,
     ) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp: &[],
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model
-            .jacobian_dense(&mut i.ws, &at, jac.as_col_major_mut());
+        let m = self.model;
+        self.inputs.at(t, y, &[], |ws, at| {
+            m.jacobian_dense(ws, at, jac.as_col_major_mut())
+        });
         finite(jac.as_col_major())
     }
 
@@ -164,15 +152,8 @@ impl OdeSystem for OdeAdapter<'_> {
     }
 
     fn roots(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), CallbackError> {
-        let i = &mut self.inputs;
-        let at = Point {
-            t,
-            y,
-            yp: &[],
-            p: &i.p,
-            modes: &i.modes,
-        };
-        self.model.roots(&mut i.ws, &at, out);
+        let m = self.model;
+        self.inputs.at(t, y, &[], |ws, at| m.roots(ws, at, out));
         Ok(())
     }
 }
@@ -181,6 +162,8 @@ impl OdeSystem for OdeAdapter<'_> {
 pub trait Integrator {
     /// Advances to `tout` (or a root).
     fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError>;
+    /// Takes one internal step towards `tout`.
+    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError>;
     /// Current time.
     fn time(&self) -> f64;
     /// Current state, shape `[n_y]`.
@@ -199,35 +182,54 @@ pub trait Integrator {
     fn conditions(&mut self, yp: &[f64], out: &mut [bool]);
     /// Evaluates every root function (user events, then crossings) at the current point.
     fn roots(&mut self, yp: &[f64], out: &mut [f64]);
-    /// Takes one internal step towards `tout`.
-    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError>;
+}
+
+/// The parts of [`Integrator`] that are the same for both integrators: evaluations of the
+/// compiled model at the integrator's current point (not a hot path: once per output or event).
+macro_rules! evaluations_at_current_point {
+    ($yp:ident => $yp_used:expr) => {
+        fn outputs(&mut self, $yp: &[f64], out: &mut [f64]) {
+            let (t, y) = (self.t(), self.y().to_vec());
+            let sys = self.system_mut();
+            let m = sys.model;
+            sys.inputs
+                .at(t, &y, $yp_used, |ws, at| m.outputs(ws, at, out));
+        }
+        fn conditions(&mut self, $yp: &[f64], out: &mut [bool]) {
+            let (t, y) = (self.t(), self.y().to_vec());
+            let sys = self.system_mut();
+            let m = sys.model;
+            sys.inputs
+                .at(t, &y, $yp_used, |ws, at| m.conditions(ws, at, out));
+        }
+        fn roots(&mut self, $yp: &[f64], out: &mut [f64]) {
+            let (t, y) = (self.t(), self.y().to_vec());
+            let sys = self.system_mut();
+            let m = sys.model;
+            sys.inputs
+                .at(t, &y, $yp_used, |ws, at| m.roots(ws, at, out));
+        }
+        fn inputs(&mut self) -> &mut Inputs {
+            &mut self.system_mut().inputs
+        }
+        fn time(&self) -> f64 {
+            self.t()
+        }
+        fn state(&self) -> &[f64] {
+            self.y()
+        }
+        fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+            self.solve(tout, Mode::Normal)
+        }
+        fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+            self.solve(tout, Mode::OneStep)
+        }
+    };
 }
 
 impl Integrator for Ida<DaeAdapter<'_>> {
-    fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-        self.solve(tout, Mode::Normal)
-    }
-    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-        self.solve(tout, Mode::OneStep)
-    }
-    fn roots(&mut self, yp: &[f64], out: &mut [f64]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp,
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.roots(&mut sys.inputs.ws, &at, out);
-    }
-    fn time(&self) -> f64 {
-        self.t()
-    }
-    fn state(&self) -> &[f64] {
-        self.y()
-    }
+    evaluations_at_current_point!(yp => yp);
+
     fn derivative(&mut self, out: &mut [f64]) {
         out.copy_from_slice(self.yp());
     }
@@ -236,106 +238,24 @@ impl Integrator for Ida<DaeAdapter<'_>> {
         self.reinit(t, y, &yp)?;
         self.calc_ic(t_next)
     }
-    fn inputs(&mut self) -> &mut Inputs {
-        &mut self.system_mut().inputs
-    }
     fn stats(&self) -> Stats {
         Ida::stats(self)
-    }
-    fn outputs(&mut self, yp: &[f64], out: &mut [f64]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp,
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.outputs(&mut sys.inputs.ws, &at, out);
-    }
-    fn conditions(&mut self, yp: &[f64], out: &mut [bool]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp,
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.conditions(&mut sys.inputs.ws, &at, out);
     }
 }
 
 impl Integrator for Cvode<OdeAdapter<'_>> {
-    fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-        self.solve(tout, Mode::Normal)
-    }
-    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-        self.solve(tout, Mode::OneStep)
-    }
-    fn roots(&mut self, _yp: &[f64], out: &mut [f64]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp: &[],
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.roots(&mut sys.inputs.ws, &at, out);
-    }
-    fn time(&self) -> f64 {
-        self.t()
-    }
-    fn state(&self) -> &[f64] {
-        self.y()
-    }
+    evaluations_at_current_point!(_yp => &[]);
+
     fn derivative(&mut self, out: &mut [f64]) {
         let (t, y) = (self.t(), self.y().to_vec());
         let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp: &[],
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.rhs(&mut sys.inputs.ws, &at, out);
+        let m = sys.model;
+        sys.inputs.at(t, &y, &[], |ws, at| m.rhs(ws, at, out));
     }
     fn restart(&mut self, t: f64, y: &[f64], _t_next: f64) -> Result<(), SolverError> {
         self.reinit(t, y)
     }
-    fn inputs(&mut self) -> &mut Inputs {
-        &mut self.system_mut().inputs
-    }
     fn stats(&self) -> Stats {
         Cvode::stats(self)
-    }
-    fn outputs(&mut self, _yp: &[f64], out: &mut [f64]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp: &[],
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.outputs(&mut sys.inputs.ws, &at, out);
-    }
-    fn conditions(&mut self, _yp: &[f64], out: &mut [bool]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let at = Point {
-            t,
-            y: &y,
-            yp: &[],
-            p: &sys.inputs.p,
-            modes: &sys.inputs.modes,
-        };
-        sys.model.conditions(&mut sys.inputs.ws, &at, out);
     }
 }
