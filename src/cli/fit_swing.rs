@@ -90,11 +90,12 @@ fn text_report(
     outln!(
         out,
         "objective: ((v_imp - 164 km/h)/{} m/s)^2 + ((t_imp - 0.968 s)/{} s)^2 + ((tempo - 3)/{})^2 \
-         + (lowest point outside [0, 101.6 mm] / {} m)^2",
+         + (lowest point outside [0, 101.6 mm] / {} m)^2 + (joint-range excess / {} deg)^2",
         s.speed_mps,
         s.time_s,
         s.tempo,
-        s.height_m
+        s.height_m,
+        s.range_deg
     );
     outln!(
         out,
@@ -218,6 +219,12 @@ fn text_report(
     );
     row(
         &mut out,
+        "joint-range excess to impact, deg",
+        &|o| format!("{:.2}", o.range_excess_deg),
+        "0",
+    );
+    row(
+        &mut out,
         "head reaches the tee height",
         &|o| o.on_tee.to_string(),
         "yes",
@@ -240,6 +247,7 @@ fn text_report(
     rrow(&mut out, "time", &|r| r.time);
     rrow(&mut out, "tempo", &|r| r.tempo);
     rrow(&mut out, "lowest-point height", &|r| r.height);
+    rrow(&mut out, "joint ranges", &|r| r.range);
     rrow(&mut out, "objective", &|r| r.objective());
     out
 }

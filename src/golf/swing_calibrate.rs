@@ -18,12 +18,13 @@
 //! interpolated linearly between the 1 ms samples.
 //!
 //! # Objective
-//! `J = Σ_k (r_k)²` over four residuals ([`Residuals`]), each a multiple of its σ
+//! `J = Σ_k (r_k)²` over five residuals ([`Residuals`]), each a multiple of its σ
 //! ([`Sigmas`]): impact speed − 164 km/h, impact time − 0.968 s, tempo − 3 (backswing : top to
-//! impact), and the lowest point's distance outside [0, 101.6 mm] (zero inside: below the ground
-//! the head would hit it, above the tee's reach it would miss the ball). Because the lowest point
-//! is the minimum over the whole run after the top, a non-negative lowest point also means the
-//! head never goes below the ground in the downswing.
+//! impact), the lowest point's distance outside [0, 101.6 mm] (zero inside: below the ground
+//! the head would hit it, above the tee's reach it would miss the ball), and how far the joints
+//! go outside their physiological ranges ([`JOINT_RANGES_DEG`]) before impact (zero inside).
+//! Because the lowest point is the minimum over the whole run after the top, a non-negative
+//! lowest point also means the head never goes below the ground in the downswing.
 //!
 //! # Procedure
 //! [`SwingCalibration::fit`]: optionally a short global CRS2-LM pass (fixed seed), then a BOBYQA
@@ -56,6 +57,23 @@ pub const T_END: f64 = 1.1;
 pub const DT: f64 = 1e-3;
 /// Objective value of a point whose swing failed or has no impact.
 pub const FAILED_OBJECTIVE: f64 = 1e9;
+
+/// Physiological joint ranges, degrees, in the joint angles of docs/golf-model.md section 1
+/// (the ranges of its section 7 and of tests/golfer.rs, with their sources there): the fit
+/// must not buy speed with a joint the body does not have.
+pub const JOINT_RANGES_DEG: [(&str, f64, f64); 6] = [
+    ("j_pelvis.q", -70.0, 70.0),
+    ("j_torso.q", -70.0, 70.0),
+    ("j_sh_h.q", -55.0, 120.0),
+    ("j_sh_v.q", -80.0, 140.0),
+    ("j_arm.q", -150.0, 150.0),
+    ("j_wrist.q", 60.0, 180.0),
+];
+
+/// The fit keeps every joint this far inside [`JOINT_RANGES_DEG`], degrees: the penalty is a
+/// soft wall, so its optimum may sit a fraction of σ past its edge; the margin keeps that inside
+/// the ranges themselves.
+pub const RANGE_MARGIN_DEG: f64 = 1.0;
 
 /// A free [P] parameter of the golfer model and its plausible range (SI units).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -173,6 +191,8 @@ pub struct Sigmas {
     pub tempo: f64,
     /// Lowest-point height outside the tee's reach, m (0.01: a centimetre).
     pub height_m: f64,
+    /// Joint excursion outside its range, degrees (0.5: half a degree, a hard limit).
+    pub range_deg: f64,
 }
 
 impl Default for Sigmas {
@@ -182,6 +202,7 @@ impl Default for Sigmas {
             time_s: 0.005,
             tempo: 0.15,
             height_m: 0.01,
+            range_deg: 0.5,
         }
     }
 }
@@ -212,6 +233,9 @@ pub struct SwingOutcome {
     pub takeaway_min_height_m: f64,
     /// Largest clubhead speed, m/s.
     pub peak_speed_mps: f64,
+    /// Sum over the joints of each one's largest excursion outside [`JOINT_RANGES_DEG`] narrowed
+    /// by [`RANGE_MARGIN_DEG`], from address to impact, degrees (0 when every joint stays inside).
+    pub range_excess_deg: f64,
 }
 
 /// The residuals of the objective, each in units of its σ.
@@ -226,6 +250,8 @@ pub struct Residuals {
     /// Distance of the lowest point outside [0, 101.6 mm] / σ (signed: > 0 above the tee's
     /// reach, < 0 below the ground).
     pub height: f64,
+    /// Joint-range excess / σ (≥ 0).
+    pub range: f64,
 }
 
 impl Residuals {
@@ -238,12 +264,17 @@ impl Residuals {
             time: (o.impact_time_s - TARGET_IMPACT_TIME_S) / s.time_s,
             tempo: (o.tempo - TARGET_TEMPO) / s.tempo,
             height: outside / s.height_m,
+            range: o.range_excess_deg / s.range_deg,
         }
     }
 
     /// The objective: the sum of squares.
     pub fn objective(&self) -> f64 {
-        self.speed.powi(2) + self.time.powi(2) + self.tempo.powi(2) + self.height.powi(2)
+        self.speed.powi(2)
+            + self.time.powi(2)
+            + self.tempo.powi(2)
+            + self.height.powi(2)
+            + self.range.powi(2)
     }
 }
 
@@ -328,6 +359,7 @@ pub struct SwingCalibration {
     slots: [usize; N_PARAMS],
     head_z: usize,
     head_v: [usize; 3],
+    joints: [usize; 6],
 }
 
 impl SwingCalibration {
@@ -350,12 +382,17 @@ impl SwingCalibration {
             var("head_vel.v_y")?,
             var("head_vel.v_z")?,
         ];
+        let mut joints = [0; 6];
+        for (j, (name, _, _)) in joints.iter_mut().zip(JOINT_RANGES_DEG) {
+            *j = var(name)?;
+        }
         Ok(Self {
             model,
             swing,
             slots,
             head_z,
             head_v,
+            joints,
         })
     }
 
@@ -410,6 +447,19 @@ impl SwingCalibration {
             }
         };
         let horizontal = v[0].hypot(v[1]);
+        let until = t.partition_point(|&x| x <= time);
+        let range_excess_deg = self
+            .joints
+            .iter()
+            .zip(JOINT_RANGES_DEG)
+            .map(|(&j, (_, lo, hi))| {
+                (0..until).fold(0.0f64, |e, k| {
+                    let q = row(k, j).to_degrees();
+                    e.max(lo + RANGE_MARGIN_DEG - q)
+                        .max(q - (hi - RANGE_MARGIN_DEG))
+                })
+            })
+            .sum();
         SwingOutcome {
             top_s: m.top_of_backswing_s,
             impact_time_s: time,
@@ -426,6 +476,7 @@ impl SwingCalibration {
             lowest_height_m: m.lowest_height_m,
             takeaway_min_height_m,
             peak_speed_mps: m.peak_speed_mps,
+            range_excess_deg,
         }
     }
 
