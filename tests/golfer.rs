@@ -4,8 +4,10 @@
 //! (docs/figures/grip_kinematics.svg, the paper's Figure 3 layout).
 //!
 //! The paper's numbers (3:1 tempo, impact at 0.968 s, 164 km/h) are printed beside ours (run
-//! with `--nocapture`) and tabulated in docs/golf-model.md; they are not asserted, because the
-//! [P] parameters were not calibrated to them (docs/golf-model.md, "Calibration").
+//! with `--nocapture`) and tabulated in docs/golf-model.md. They are not asserted here: the [P]
+//! parameters were calibrated towards them (`fairway fit-swing`, docs/golf-model.md section 10)
+//! without reaching them within plausible bounds, and tests/swing_calibrate.rs pins what the
+//! calibration does reach.
 
 use std::path::Path;
 use std::sync::OnceLock;
