@@ -14,6 +14,7 @@ pub mod format;
 pub mod golf;
 pub mod library;
 pub mod model;
+pub mod optimize;
 pub mod pipeline;
 pub mod reduce;
 pub mod sim;

@@ -41,6 +41,7 @@ pub mod trackman;
 
 use std::time::Instant;
 
+use crate::optimize::{configure, run_pass};
 use nlopt::{Algorithm, Nlopt, Target};
 
 pub use self::trackman::{from_si, load_shots, parse_shots, ClubShot, DataError};
@@ -457,8 +458,8 @@ impl Calibration {
                 settings.seed,
             ));
             let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
-            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0)?;
-            let (s, j) = run(&opt, &mut x);
+            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0).map_err(nlopt_error)?;
+            let (s, j) = run_pass(&opt, &mut x);
             status[0] = s;
             global_objective = j;
         }
@@ -469,7 +470,8 @@ impl Calibration {
             &upper,
             settings.local_evals,
             settings.xtol_rel,
-        )?;
+        )
+        .map_err(nlopt_error)?;
         // Initial steps: 5 % of each range, small enough to stay local to the global point (a
         // fixed parameter gets any positive step: NLopt rejects zero and ignores the dimension).
         let step: Vec<f64> = settings
@@ -485,7 +487,7 @@ impl Calibration {
             })
             .collect();
         opt.set_initial_step(&step).map_err(nlopt_error)?;
-        let (s, objective) = run(&opt, &mut x);
+        let (s, objective) = run_pass(&opt, &mut x);
         status[1] = s;
         Ok(Fit {
             values: x,
@@ -495,32 +497,6 @@ impl Calibration {
             status,
             seconds: began.elapsed().as_secs_f64(),
         })
-    }
-}
-
-/// Sets bounds, the evaluation budget and the tolerance of one NLopt pass.
-fn configure<F: nlopt::ObjFn<()>>(
-    opt: &mut Nlopt<F, ()>,
-    lower: &[f64],
-    upper: &[f64],
-    max_evals: u32,
-    xtol_rel: f64,
-) -> Result<(), CalibrateError> {
-    opt.set_lower_bounds(lower).map_err(nlopt_error)?;
-    opt.set_upper_bounds(upper).map_err(nlopt_error)?;
-    opt.set_maxeval(max_evals).map_err(nlopt_error)?;
-    if xtol_rel > 0.0 {
-        opt.set_xtol_rel(xtol_rel).map_err(nlopt_error)?;
-    }
-    Ok(())
-}
-
-/// Runs one pass; NLopt's "failure" states (a round-off limit, a forced stop) still leave its
-/// best point in `x`, so they are reported, not raised.
-fn run<F: nlopt::ObjFn<()>>(opt: &Nlopt<F, ()>, x: &mut [f64; N_PARAMS]) -> (String, f64) {
-    match opt.optimize(x) {
-        Ok((s, j)) => (format!("{s:?}"), j),
-        Err((s, j)) => (format!("{s:?}"), j),
     }
 }
 

@@ -34,6 +34,7 @@
 
 use std::time::Instant;
 
+use crate::optimize::{configure, run_pass};
 use nlopt::{Algorithm, Nlopt, Target};
 use serde::Serialize;
 
@@ -527,9 +528,9 @@ impl SwingCalibration {
                 settings.seed,
             ));
             let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
-            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0)?;
+            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0).map_err(nlopt_error)?;
             let mut g = x;
-            let (s, j) = run(&opt, &mut g);
+            let (s, j) = run_pass(&opt, &mut g);
             status[0] = s;
             // CRS2 may end worse than the start it was given; keep the better point.
             if j < best {
@@ -544,11 +545,12 @@ impl SwingCalibration {
             &upper,
             settings.local_evals,
             settings.xtol_rel,
-        )?;
+        )
+        .map_err(nlopt_error)?;
         let step = PARAMETERS.map(|p| settings.step_fraction * (p.upper - p.lower));
         opt.set_initial_step(&step).map_err(nlopt_error)?;
         let mut l = x;
-        let (s, j) = run(&opt, &mut l);
+        let (s, j) = run_pass(&opt, &mut l);
         status[1] = s;
         if j <= best {
             x = l;
@@ -579,32 +581,6 @@ fn check_bounds(x: &[f64; N_PARAMS]) -> Result<(), SwingCalibrateError> {
         }
     }
     Ok(())
-}
-
-/// Sets bounds, the evaluation budget and the tolerance of one NLopt pass.
-fn configure<F: nlopt::ObjFn<()>>(
-    opt: &mut Nlopt<F, ()>,
-    lower: &[f64],
-    upper: &[f64],
-    max_evals: u32,
-    xtol_rel: f64,
-) -> Result<(), SwingCalibrateError> {
-    opt.set_lower_bounds(lower).map_err(nlopt_error)?;
-    opt.set_upper_bounds(upper).map_err(nlopt_error)?;
-    opt.set_maxeval(max_evals).map_err(nlopt_error)?;
-    if xtol_rel > 0.0 {
-        opt.set_xtol_rel(xtol_rel).map_err(nlopt_error)?;
-    }
-    Ok(())
-}
-
-/// Runs one pass; NLopt's failure states (round-off limit, forced stop) still leave its best
-/// point in `x`, so they are reported, not raised.
-fn run<F: nlopt::ObjFn<()>>(opt: &Nlopt<F, ()>, x: &mut [f64; N_PARAMS]) -> (String, f64) {
-    match opt.optimize(x) {
-        Ok((s, j)) => (format!("{s:?}"), j),
-        Err((s, j)) => (format!("{s:?}"), j),
-    }
 }
 
 fn nlopt_error(e: nlopt::FailState) -> SwingCalibrateError {
