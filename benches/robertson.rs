@@ -192,6 +192,7 @@ fn sim_options() -> SimOptions {
         output: OutputTimes::Times(OUTPUTS.to_vec()),
         max_step: None,
         max_steps: MAX_STEPS,
+        algebraic_error_test: true,
     }
 }
 

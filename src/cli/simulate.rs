@@ -131,6 +131,9 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
             ts.iter().map(|t| quantity(t, &time, "--times")).collect();
         o.output = OutputTimes::Times(ts?);
     }
+    if let Some(on) = d.algebraic_error_test {
+        o.algebraic_error_test = on;
+    }
     if let Some(v) = &d.max_step {
         o.max_step = Some(file_value(v, &time, "max_step")?);
     }

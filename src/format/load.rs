@@ -40,6 +40,8 @@ pub struct SimulationDefaults {
     pub max_step: Option<Value>,
     /// Whether to solve explicit equations symbolically.
     pub solve_explicit: Option<bool>,
+    /// Whether IDA's error test includes the algebraic unknowns.
+    pub algebraic_error_test: Option<bool>,
 }
 
 /// A loaded model file with everything it uses.
@@ -448,5 +450,6 @@ fn simulation_defaults(
             .transpose()?,
         max_step: v(&s.max_step)?,
         solve_explicit: s.solve_explicit,
+        algebraic_error_test: s.algebraic_error_test,
     })
 }

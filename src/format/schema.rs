@@ -55,6 +55,8 @@ pub struct SimulationSchema {
     pub max_step: Option<Spanned<toml::Value>>,
     /// Whether equations explicit in one unknown are solved and substituted (default true).
     pub solve_explicit: Option<bool>,
+    /// Whether IDA's error test includes the algebraic unknowns (default true).
+    pub algebraic_error_test: Option<bool>,
 }
 
 /// `[connector.NAME]`.

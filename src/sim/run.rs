@@ -82,6 +82,9 @@ pub fn simulate(
             let mut ida = Ida::new(sys, opts.t_start, &y0, &yp0, &o).map_err(solver_err)?;
             let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states).collect();
             ida.set_differential(&diff).map_err(solver_err)?;
+            if !opts.algebraic_error_test && model.n_states < y0.len() {
+                ida.set_suppress_alg(true).map_err(solver_err)?;
+            }
             ida.calc_ic(first_out).map_err(solver_err)?;
             run_loop(model, &mut ida, opts, &times, "ida").map_err(solver_err)
         }
