@@ -3,13 +3,14 @@
 //!
 //! Stages, in order: alias elimination ([`alias`]) → incidence graph and classification by
 //! `structure` (matching, BLT, index check; errors in the user's names) → block by block in BLT
-//! order, equations linear in their one unknown with a coefficient that depends on parameters only
-//! are solved and substituted ([`causalize`]) → renumbering onto the integrator's layout
-//! (`y = [states, kept algebraic unknowns]`).
+//! order ([`causalize`]): equations linear in their one unknown with a coefficient that depends
+//! on parameters only are solved and substituted, and algebraic loops are torn (`loops`) →
+//! renumbering onto the integrator's layout (`y = [states, kept algebraic unknowns]`).
 
 pub mod alias;
 pub mod causalize;
 pub mod error;
+mod loops;
 
 use crate::expr::{CmpOp, ExprArena, ExprId};
 use crate::flatten::FlatModel;
