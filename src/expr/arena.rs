@@ -593,19 +593,41 @@ impl ExprArena {
             .collect()
     }
 
+    /// [`substitute`](Self::substitute) with a memo table the caller keeps across calls: when
+    /// `map` stays the same, rebuilding many expressions that share subexpressions costs the
+    /// number of distinct nodes once, not once per expression.
+    pub fn substitute_with_memo(
+        &mut self,
+        id: ExprId,
+        map: &mut dyn FnMut(Symbol) -> Option<ExprId>,
+        memo: &mut HashMap<ExprId, ExprId>,
+    ) -> ExprId {
+        self.substitute_memo(id, map, memo)
+    }
+
     fn substitute_memo(
         &mut self,
         root: ExprId,
         map: &mut dyn FnMut(Symbol) -> Option<ExprId>,
         memo: &mut HashMap<ExprId, ExprId>,
     ) -> ExprId {
-        // Iterative post-order over the sub-DAG of `root`: children have smaller ids, so visiting
-        // reachable ids in increasing order rebuilds children before parents.
-        let reachable = self.reachable(&[root]);
-        for id in reachable {
-            if memo.contains_key(&id) {
+        if let Some(&done) = memo.get(&root) {
+            return done;
+        }
+        // The nodes below `root` not rebuilt yet (the walk stops at memoised nodes), rebuilt in
+        // increasing id order: children have smaller ids, so they come before their parents.
+        let mut todo = Vec::new();
+        let mut seen: std::collections::HashSet<ExprId> = std::collections::HashSet::new();
+        let mut stack = vec![root];
+        while let Some(id) = stack.pop() {
+            if memo.contains_key(&id) || !seen.insert(id) {
                 continue;
             }
+            todo.push(id);
+            stack.extend(self.node(id).children());
+        }
+        todo.sort_unstable();
+        for id in todo {
             let new = match self.node(id) {
                 Node::Const(_) => id,
                 Node::Sym(s) => map(s).unwrap_or(id),

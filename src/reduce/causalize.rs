@@ -274,15 +274,18 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         slot.insert(v, i as u32);
     }
     let arena = &mut flat.arena;
-    let mut layout_map = |s: Symbol| -> Option<Symbol> {
-        match s {
-            Symbol::Var(v) => slot.get(&v).map(|&i| Symbol::Var(i)),
-            Symbol::Der(v) => slot.get(&v).map(|&i| Symbol::Der(i)),
-            _ => None,
-        }
+    // Flat variables -> layout slots. One table and one memo for every expression relabelled
+    // below: they share most of their nodes (solutions substituted into each other), so a fresh
+    // walk per expression would make this quadratic in model size.
+    let mut layout: HashMap<Symbol, ExprId> = HashMap::with_capacity(2 * slot.len());
+    for (&v, &i) in &slot {
+        layout.insert(Symbol::Var(v), arena.var(i));
+        layout.insert(Symbol::Der(v), arena.der(i));
+    }
+    let mut memo: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut relabel = |arena: &mut ExprArena, e: ExprId| -> ExprId {
+        arena.substitute_with_memo(e, &mut |s| layout.get(&s).copied(), &mut memo)
     };
-    let mut relabel =
-        |arena: &mut ExprArena, e: ExprId| -> ExprId { relabel_symbols(arena, e, &mut layout_map) };
 
     let mut y_residuals = Vec::new();
     let mut rhs = Vec::new();
@@ -418,21 +421,6 @@ fn alias_substitute(arena: &mut ExprArena, al: &Aliases, e: ExprId) -> ExprId {
     for s in arena.symbols(e) {
         if let Some(r) = substitution(arena, al, s) {
             table.insert(s, r);
-        }
-    }
-    arena.substitute(e, &mut |s| table.get(&s).copied())
-}
-
-/// Renames symbols by `map`.
-fn relabel_symbols(
-    arena: &mut ExprArena,
-    e: ExprId,
-    map: &mut dyn FnMut(Symbol) -> Option<Symbol>,
-) -> ExprId {
-    let mut table: HashMap<Symbol, ExprId> = HashMap::new();
-    for s in arena.symbols(e) {
-        if let Some(t) = map(s) {
-            table.insert(s, arena.symbol(t));
         }
     }
     arena.substitute(e, &mut |s| table.get(&s).copied())
