@@ -22,6 +22,26 @@ pub enum SimError {
     /// CVODE was asked for a model that is not an explicit ODE.
     #[error("model `{0}` is a DAE (it keeps algebraic unknowns or implicit derivatives); use --solver ida or auto")]
     NotAnOde(String),
+    /// An event accumulates: its firings come ever faster towards a finite time (Zeno
+    /// behaviour), past which the model cannot be integrated.
+    #[error(
+        "event `{event}` of `{model}` accumulates (Zeno behaviour): {count} firings in a row, each \
+         sooner than the last, the last {interval:e} s apart at t = {t} s; the model has no \
+         continuation past this point -- end the simulation before it, or add an event that \
+         stops it (e.g. when the bounce speed falls below a threshold)"
+    )]
+    Zeno {
+        /// Model name.
+        model: String,
+        /// The event.
+        event: String,
+        /// When it was detected, s.
+        t: f64,
+        /// Consecutive shrinking firings.
+        count: usize,
+        /// The last interval between firings, s.
+        interval: f64,
+    },
     /// A start value is not finite.
     #[error("start value of `{name}` is not finite ({value})")]
     BadStart {

@@ -86,7 +86,7 @@ pub fn simulate(
                 ida.set_suppress_alg(true).map_err(solver_err)?;
             }
             ida.calc_ic(first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, &times, "ida").map_err(solver_err)
+            run_loop(model, &mut ida, opts, &times, "ida").map_err(|e| e.into_sim_error(model))
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = &model.ode else {
@@ -123,7 +123,7 @@ pub fn simulate(
                 ..CvodeOptions::default()
             };
             let mut cv = Cvode::new(sys, opts.t_start, &y0, &o).map_err(solver_err)?;
-            run_loop(model, &mut cv, opts, &times, name).map_err(solver_err)
+            run_loop(model, &mut cv, opts, &times, name).map_err(|e| e.into_sim_error(model))
         }
     }
 }
@@ -281,13 +281,101 @@ fn settle_initial_modes(
     integ.restart(t0, &y0, first_out)
 }
 
+/// Why the event loop ended early.
+enum LoopError {
+    /// The integrator failed.
+    Solver(SolverError),
+    /// An event accumulates (see [`ZenoWatch`]).
+    Zeno {
+        event: String,
+        t: f64,
+        count: usize,
+        interval: f64,
+    },
+}
+
+impl From<SolverError> for LoopError {
+    fn from(e: SolverError) -> Self {
+        LoopError::Solver(e)
+    }
+}
+
+impl LoopError {
+    fn into_sim_error(self, model: &CompiledModel) -> SimError {
+        match self {
+            LoopError::Solver(source) => SimError::Solver {
+                model: model.name.clone(),
+                source,
+            },
+            LoopError::Zeno {
+                event,
+                t,
+                count,
+                interval,
+            } => SimError::Zeno {
+                model: model.name.clone(),
+                event,
+                t,
+                count,
+                interval,
+            },
+        }
+    }
+}
+
+/// Detects Zeno behaviour: an event whose firings come ever faster towards an accumulation
+/// point (a ball bouncing with restitution below 1 bounces infinitely often before a finite
+/// time). Past that point the integrator cannot resolve the events and the model leaves its
+/// domain silently (the ball falls through the floor), so the run stops with an error instead.
+/// The rule: [`ZENO_FIRINGS`] consecutive firings of one event, each less than
+/// [`ZENO_RATIO`] times the previous interval, the last interval below
+/// [`ZENO_SPAN`] of the simulated span. A periodic event (constant intervals) never trips it.
+struct ZenoWatch {
+    /// Per user event: time of the last firing, last interval, consecutive shrinking firings.
+    last: Vec<(Option<f64>, Option<f64>, usize)>,
+    span: f64,
+}
+
+/// Consecutive geometrically shrinking firings that make an accumulation.
+const ZENO_FIRINGS: usize = 8;
+/// Interval ratio below which a firing counts as shrinking.
+const ZENO_RATIO: f64 = 0.9;
+/// Interval, as a fraction of the simulated span, below which shrinking firings are Zeno.
+const ZENO_SPAN: f64 = 1e-6;
+
+impl ZenoWatch {
+    fn new(n_events: usize, span: f64) -> Self {
+        Self {
+            last: vec![(None, None, 0); n_events],
+            span,
+        }
+    }
+
+    /// Records a firing of event `k` at `t`; returns the interval and count when it is Zeno.
+    fn fired(&mut self, k: usize, t: f64) -> Option<(f64, usize)> {
+        let (last_t, last_dt, count) = &mut self.last[k];
+        if let Some(lt) = *last_t {
+            let dt = t - lt;
+            let shrinking = last_dt.is_some_and(|p| dt < ZENO_RATIO * p);
+            *count = if shrinking { *count + 1 } else { 0 };
+            *last_dt = Some(dt);
+            if *count >= ZENO_FIRINGS && dt < ZENO_SPAN * self.span {
+                *last_t = Some(t);
+                return Some((dt, *count));
+            }
+        }
+        *last_t = Some(t);
+        None
+    }
+}
+
 fn run_loop(
     model: &CompiledModel,
     integ: &mut dyn Integrator,
     opts: &SimOptions,
     times: &[f64],
     solver: &'static str,
-) -> Result<SimResult, SolverError> {
+) -> Result<SimResult, LoopError> {
     let n_y = model.y_names.len();
     let n_user = model.events.len();
     let mut rec = Recorder {
@@ -300,6 +388,7 @@ fn run_loop(
     let mut events = Vec::new();
     let mut total = Stats::default();
     let mut stopped_by = None;
+    let mut zeno = ZenoWatch::new(n_user, opts.t_end - opts.t_start);
     settle_initial_modes(model, integ, times[0], &mut total)?;
     rec.record(integ);
     let mut next = 0;
@@ -324,6 +413,14 @@ fn run_loop(
                         t,
                         name: ev.name.clone(),
                     });
+                    if let Some((interval, count)) = zeno.fired(k, t) {
+                        return Err(LoopError::Zeno {
+                            event: ev.name.clone(),
+                            t,
+                            count,
+                            interval,
+                        });
+                    }
                     for &(slot, out) in &ev.reinit {
                         y[slot] = rec.outputs[out];
                         changed = true;
