@@ -9,7 +9,7 @@ use toml::Spanned;
 
 use super::error::FormatError;
 use super::schema::{
-    ComponentSchema, ConnectorSchema, FileSchema, Named, SimulationSchema, VariableSchema,
+    ComponentSchema, ConnectorSchema, FileSchema, ModValue, Named, SimulationSchema, VariableSchema,
 };
 use crate::model::{
     ComponentDef, Connection, ConnectorDef, ConnectorUse, EventDef, Library, Located, Location,
@@ -261,13 +261,21 @@ fn text(source: &Arc<SourceFile>, s: &Spanned<String>) -> Text {
 }
 
 fn value(source: &Arc<SourceFile>, v: &Spanned<toml::Value>) -> Result<Value, FormatError> {
-    let loc = Location::in_file(source, v.span().start);
-    match v.get_ref() {
+    value_at(source, v.span(), v.get_ref())
+}
+
+fn value_at(
+    source: &Arc<SourceFile>,
+    span: std::ops::Range<usize>,
+    v: &toml::Value,
+) -> Result<Value, FormatError> {
+    let loc = Location::in_file(source, span.start);
+    match v {
         toml::Value::Integer(i) => Ok(Value::Number(*i as f64)),
         toml::Value::Float(f) => Ok(Value::Number(*f)),
         toml::Value::String(s) => Ok(Value::Text(Text {
             text: s.clone(),
-            loc: string_contents_loc(source, v.span()),
+            loc: string_contents_loc(source, span),
         })),
         other => Err(FormatError::Invalid {
             loc,
@@ -330,17 +338,58 @@ fn connector_def(
 
 fn modifications(
     source: &Arc<SourceFile>,
-    map: &BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    map: &BTreeMap<Spanned<String>, ModValue>,
 ) -> Result<Vec<Modification>, FormatError> {
-    sorted_by_position(map)
-        .into_iter()
-        .map(|(k, v)| {
-            Ok(Modification {
-                name: located(source, k),
-                value: value(source, v)?,
-            })
+    let mut out = Vec::new();
+    for (k, v) in sorted_by_position(map) {
+        let loc = Location::in_file(source, k.span().start);
+        let span = value_span_after_key(source, k.span());
+        collect_modification(source, k.get_ref(), v, span, &loc, &mut out)?;
+    }
+    Ok(out)
+}
+
+/// Where the value of `key = value` starts (after the `=` and any blanks), up to the end of
+/// that line -- enough for `string_contents_loc` to point inside a quoted value.
+fn value_span_after_key(
+    source: &Arc<SourceFile>,
+    key: std::ops::Range<usize>,
+) -> std::ops::Range<usize> {
+    let text = source.text();
+    let rest = text.get(key.end..).unwrap_or("");
+    let start = rest
+        .find('=')
+        .map(|eq| {
+            let after = &rest[eq + 1..];
+            key.end + eq + 1 + (after.len() - after.trim_start_matches([' ', '\t']).len())
         })
-        .collect()
+        .unwrap_or(key.start);
+    let end = text[start..].find('\n').map_or(text.len(), |n| start + n);
+    start..end
+}
+
+/// One modification, or the dotted names of a nested table (from an unquoted dotted key, whose
+/// inner keys TOML reports without spans: they get the outer key's location).
+fn collect_modification(
+    source: &Arc<SourceFile>,
+    name: &str,
+    v: &ModValue,
+    span: std::ops::Range<usize>,
+    loc: &Location,
+    out: &mut Vec<Modification>,
+) -> Result<(), FormatError> {
+    match v {
+        ModValue::Leaf(leaf) => out.push(Modification {
+            name: Located::new(name.to_string(), loc.clone()),
+            value: value_at(source, span, leaf)?,
+        }),
+        ModValue::Nested(inner) => {
+            for (k, v) in inner {
+                collect_modification(source, &format!("{name}.{k}"), v, span.clone(), loc, out)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn component_def(

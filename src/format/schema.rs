@@ -144,10 +144,62 @@ pub struct SubComponentSchema {
     pub type_name: Spanned<String>,
     /// Parameter values (dotted names reach deeper sub-components).
     #[serde(default)]
-    pub parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    pub parameters: BTreeMap<Spanned<String>, ModValue>,
     /// Start values.
     #[serde(default)]
-    pub start: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    pub start: BTreeMap<Spanned<String>, ModValue>,
+}
+
+/// The value of a modification: a number or a string, or -- when the key was written as an
+/// unquoted dotted name (`inner.G = "3 W/K"`, which TOML reads as the nested table
+/// `inner = { G = ... }`) -- a table of further modifications, flattened back into dotted
+/// names when the file is read. Not wrapped in `Spanned`: TOML cannot give a span for the
+/// implicit table of a dotted key, so the loader finds the value's position from its key's.
+#[derive(Debug)]
+pub enum ModValue {
+    /// A number or a string.
+    Leaf(toml::Value),
+    /// A nested table (from a dotted key). TOML gives no spans for the keys of a dotted key's
+    /// implicit tables, so these are plain strings; errors point at the outer key.
+    Nested(BTreeMap<String, ModValue>),
+}
+
+impl<'de> Deserialize<'de> for ModValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = ModValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number, a string such as \"10 deg\", or a table of modifications")
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ModValue, E> {
+                Ok(ModValue::Leaf(toml::Value::Integer(v)))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ModValue, E> {
+                i64::try_from(v)
+                    .map(|v| ModValue::Leaf(toml::Value::Integer(v)))
+                    .map_err(|_| E::custom("integer too large"))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ModValue, E> {
+                Ok(ModValue::Leaf(toml::Value::Float(v)))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<ModValue, E> {
+                Ok(ModValue::Leaf(toml::Value::String(v.to_string())))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<ModValue, A::Error> {
+                let mut out = BTreeMap::new();
+                while let Some(k) = map.next_key::<String>()? {
+                    let v = map.next_value::<ModValue>()?;
+                    out.insert(k, v);
+                }
+                Ok(ModValue::Nested(out))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 /// `[[component.NAME.events]]`.
