@@ -221,6 +221,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         redeclare: redeclarations(&a.redeclare)?,
     };
     let (file, model) = compile_file_with(&loader(), &path, &opts)?;
+    for w in &model.report.warnings {
+        eprintln!("warning: {w}");
+    }
     let opts = options(a, &file.simulation)?;
     let p = model.parameters_with(&overrides(&model, &a.set)?);
     let result = simulate(&model, &p, &opts)?;

@@ -344,6 +344,12 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
                 var.loc, var.name
             ));
         }
+        if var.fixed == Some(false) && is_state_rep[r as usize] && r == v as u32 {
+            report.warnings.push(format!(
+                "{}: `{}` is a state with `fixed = false`, but no initial equation can determine it (not supported yet): its start value is used as the initial value",
+                var.loc, var.name
+            ));
+        }
     }
 
     // Events.
