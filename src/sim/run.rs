@@ -39,12 +39,16 @@ pub fn simulate(
         SolverChoice::Auto => SolverChoice::Ida,
         other => other,
     };
-    let directions: Vec<i32> = model
-        .events
-        .iter()
-        .map(|e| e.direction)
-        .chain(std::iter::repeat_n(0, model.dae.n_crossings()))
-        .collect();
+    // User events watch one direction; held-branch crossings both (one per condition of the
+    // evaluator that integrates: the DAE's or the ODE's tapes number them).
+    let directions = |n_crossings: usize| -> Vec<i32> {
+        model
+            .events
+            .iter()
+            .map(|e| e.direction)
+            .chain(std::iter::repeat_n(0, n_crossings))
+            .collect()
+    };
     let tol = Tolerances {
         rtol: opts.rtol,
         atol: absolute_tolerances(model, opts)?,
@@ -76,7 +80,7 @@ pub fn simulate(
                 max_step: opts.max_step,
                 max_num_steps: Some(opts.max_steps),
                 stop_time: Some(opts.t_end),
-                root_directions: Some(directions),
+                root_directions: Some(directions(model.dae.n_crossings())),
                 ..IdaOptions::default()
             };
             let mut ida = Ida::new(sys, opts.t_start, &y0, &yp0, &o).map_err(solver_err)?;
@@ -119,7 +123,7 @@ pub fn simulate(
                 max_step: opts.max_step,
                 max_num_steps: Some(opts.max_steps),
                 stop_time: Some(opts.t_end),
-                root_directions: Some(directions),
+                root_directions: Some(directions(ode.n_crossings())),
                 ..CvodeOptions::default()
             };
             let mut cv = Cvode::new(sys, opts.t_start, &y0, &o).map_err(solver_err)?;
@@ -254,7 +258,7 @@ fn settle_initial_modes(
     total: &mut Stats,
 ) -> Result<(), SolverError> {
     let n_user = model.events.len();
-    let n_cross = model.dae.n_crossings();
+    let n_cross = integ.inputs().modes.len();
     if n_cross == 0 {
         return Ok(());
     }
