@@ -15,6 +15,25 @@ pub struct CheckArgs {
     /// Component type to check (default: the file's `model` key).
     #[arg(long = "model")]
     root: Option<String>,
+    /// List every unknown and equation of large blocks (by default a block of more than six
+    /// equations shows its first six and a count).
+    #[arg(long)]
+    verbose: bool,
+}
+
+/// How many unknowns and equations of a block are listed without `--verbose`.
+const BLOCK_PREVIEW: usize = 6;
+
+/// `items` joined by `sep`, cut after [`BLOCK_PREVIEW`] entries with a count of the rest.
+fn preview(items: &[String], sep: &str, all: bool) -> String {
+    if all || items.len() <= BLOCK_PREVIEW {
+        return items.join(sep);
+    }
+    format!(
+        "{}{sep}... ({} more; --verbose lists them)",
+        items[..BLOCK_PREVIEW].join(sep),
+        items.len() - BLOCK_PREVIEW
+    )
 }
 
 /// Runs `fairway check`.
@@ -63,7 +82,10 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         let how = if b.solved {
             "solved".to_string()
         } else if b.tearing.len() < b.unknowns.len() {
-            format!("torn: {} left to the integrator", b.tearing.join(", "))
+            format!(
+                "torn: {} left to the integrator",
+                preview(&b.tearing, ", ", a.verbose)
+            )
         } else {
             "residual".to_string()
         };
@@ -71,8 +93,8 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
             out,
             "  {:>3}. [{how}] {} <- {}",
             i + 1,
-            b.unknowns.join(", "),
-            b.equations.join("; ")
+            preview(&b.unknowns, ", ", a.verbose),
+            preview(&b.equations, "; ", a.verbose)
         );
     }
     for w in &r.warnings {
