@@ -137,6 +137,7 @@ pub(crate) fn compile(arena: &ExprArena, roots: &[ExprId], ifs: Ifs) -> Result<T
         return Err(EvalError::TooLarge { slots: n });
     }
     tape.results = roots.iter().map(|r| slot[r.index()]).collect();
+    tape.compact();
     Ok(tape)
 }
 

@@ -5,8 +5,9 @@
 //!
 //! 1. constants were copied into their slots once, when the workspace was made;
 //! 2. the prologue ([`Tape::load`]) copies the inputs the tape actually uses from a [`Point`];
-//! 3. the body ([`Tape::run`]) executes instructions in order; instruction `k` writes temporary
-//!    slot `first_temp + k`, so an instruction stores only its operands (12 bytes + tag);
+//! 3. the body ([`Tape::run`]) executes instructions in order; instruction `k` writes register
+//!    `dests[k]`, chosen by liveness in [`Tape::compact`] so registers of dead temporaries are
+//!    reused and the register file stays small enough for the fast caches;
 //! 4. the caller reads results from [`Tape::results`] slots.
 //!
 //! Nothing here allocates. The compiler only emits operands that name constants, inputs or
@@ -84,6 +85,51 @@ pub(crate) enum Instr {
     SelectMode(u32, Slot, Slot),
 }
 
+impl Instr {
+    /// The register operands (up to three; a mode index or an exponent is not one).
+    fn operands(&self) -> [Option<Slot>; 3] {
+        let mut c = *self;
+        let [a, b, d] = c.operands_mut();
+        [a.copied(), b.copied(), d.copied()]
+    }
+
+    /// The register operands, mutably.
+    fn operands_mut(&mut self) -> [Option<&mut Slot>; 3] {
+        use Instr::*;
+        match self {
+            Add(a, b)
+            | Sub(a, b)
+            | Mul(a, b)
+            | Div(a, b)
+            | Pow(a, b)
+            | Atan2(a, b)
+            | Min(a, b)
+            | Max(a, b)
+            | Lt(a, b)
+            | Le(a, b) => [Some(a), Some(b), None],
+            MulAdd(a, b, c)
+            | MulSub(a, b, c)
+            | NegMulAdd(a, b, c)
+            | AddDiv(a, b, c)
+            | SubDiv(a, b, c)
+            | DivSub(a, b, c)
+            | MulDiff(a, b, c)
+            | Select(a, b, c) => [Some(a), Some(b), Some(c)],
+            Neg(a)
+            | Square(a)
+            | Cube(a)
+            | PowI(a, _)
+            | Sin(a)
+            | Cos(a)
+            | Sqrt(a)
+            | Exp(a)
+            | Abs(a)
+            | Call(_, a) => [Some(a), None, None],
+            SelectMode(_, t, o) => [Some(t), Some(o), None],
+        }
+    }
+}
+
 /// `len` consecutive inputs `src[start..start + len]` copied to slots `slot..slot + len`.
 ///
 /// Inputs get slots in symbol order, so a tape that reads all of `y` loads it with one copy.
@@ -136,8 +182,13 @@ pub(crate) struct Tape {
     pub load_t: Option<Slot>,
     /// The body.
     pub instrs: Vec<Instr>,
-    /// First temporary slot; instruction `k` writes `first_temp + k`.
+    /// First temporary slot. While compiling, instruction `k` writes `first_temp + k`; after
+    /// [`Tape::compact`] it writes `dests[k]`.
     pub first_temp: u32,
+    /// Destination slot of each instruction (empty until [`Tape::compact`]).
+    pub dests: Vec<Slot>,
+    /// Registers in use after [`Tape::compact`] (0 before).
+    pub n_regs: u32,
     /// Slot holding each requested result.
     pub results: Vec<Slot>,
     /// Largest mode index read plus one (0 if none), checked against `Point::modes`.
@@ -147,6 +198,9 @@ pub(crate) struct Tape {
 impl Tape {
     /// Total registers.
     pub fn n_slots(&self) -> usize {
+        if self.dests.len() == self.instrs.len() && !self.instrs.is_empty() {
+            return self.n_regs as usize;
+        }
         self.first_temp as usize + self.instrs.len()
     }
 
@@ -197,8 +251,8 @@ impl Tape {
             modes.len(),
             self.n_modes_read
         );
-        let base = self.first_temp as usize;
-        for (k, ins) in self.instrs.iter().enumerate() {
+        debug_assert_eq!(self.dests.len(), self.instrs.len(), "tape not compacted");
+        for (ins, &dest) in self.instrs.iter().zip(&self.dests) {
             let r = |s: Slot| regs[s as usize];
             let v = match *ins {
                 Instr::Add(a, b) => r(a) + r(b),
@@ -251,8 +305,70 @@ impl Tape {
                     }
                 }
             };
-            regs[base + k] = v;
+            regs[dest as usize] = v;
         }
+    }
+
+    /// Gives temporaries registers by liveness: a temporary's register is reused once its last
+    /// reader has run, so the register file holds the constants, the inputs and only the values
+    /// alive at one time (the Jacobian tape of the golfer: 13,857 -> a few hundred slots), which
+    /// keeps it in the fast caches. Results stay in their registers to the end. Run once, at the
+    /// end of compilation.
+    pub fn compact(&mut self) {
+        let base = self.first_temp;
+        let n = self.instrs.len();
+        const NEVER: usize = usize::MAX;
+        // Last instruction reading each temporary (`n` for "never read": free at once).
+        let mut last = vec![n; n];
+        for (j, ins) in self.instrs.iter().enumerate() {
+            for s in ins.operands().into_iter().flatten() {
+                if s >= base {
+                    last[(s - base) as usize] = j;
+                }
+            }
+        }
+        for &r in &self.results {
+            if r >= base {
+                last[(r - base) as usize] = NEVER;
+            }
+        }
+        let mut frees_at: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (t, &l) in last.iter().enumerate() {
+            if l < n {
+                frees_at[l].push(t);
+            }
+        }
+        let mut map = vec![0 as Slot; n];
+        let mut free: Vec<Slot> = Vec::new();
+        let mut next = base;
+        for j in 0..n {
+            for s in self.instrs[j].operands_mut().into_iter().flatten() {
+                if *s >= base {
+                    *s = map[(*s - base) as usize];
+                }
+            }
+            // Operands read for the last time here free their registers; the result may take
+            // one of them (an instruction reads all operands before it writes).
+            for &t in &frees_at[j] {
+                free.push(map[t]);
+            }
+            let d = free.pop().unwrap_or_else(|| {
+                let s = next;
+                next += 1;
+                s
+            });
+            map[j] = d;
+            if last[j] == n {
+                free.push(d);
+            }
+        }
+        for r in &mut self.results {
+            if *r >= base {
+                *r = map[(*r - base) as usize];
+            }
+        }
+        self.dests = map;
+        self.n_regs = next;
     }
 
     /// Epilogue: copies result `i` to `out[i]`.
