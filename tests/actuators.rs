@@ -186,8 +186,8 @@ fn ramp_through_both_switches_follows_the_curve_everywhere() {
         r.times.len() >= 200 + 4,
         "outputs plus two switches recorded twice"
     );
-    // 1e-9 N*m: the zero-speed switch sits at w = -1e-12 omega_max (see the library), where
-    // eq. (5) exceeds the held value 1 by up to 1e-12 S (Gamma + 1) T = 4e-10 N*m.
+    // 1e-9 N*m: far above the integrator's error on this prescribed motion (the switch is at
+    // w = 0 exactly; the bound dates from a shifted switch that allowed up to 4e-10 N*m).
     for k in 0..ws.len() {
         let expected = T_FIG2 * f_v(ws[k], OMEGA_MAX);
         assert_abs(
