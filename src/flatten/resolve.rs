@@ -189,7 +189,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             loc: p.loc.clone(),
         });
     }
-    check_parameter_cycles(&arena, &params)?;
+    let param_order = parameter_order(&arena, &params)?;
 
     let mut vars = Vec::with_capacity(decls.vars.len());
     for v in &decls.vars {
@@ -300,6 +300,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
         arena,
         vars,
         params,
+        param_order,
         equations,
         events,
     })
@@ -419,8 +420,10 @@ fn looks_like_expression(text: &str) -> bool {
     text.contains(['(', '+', ')']) || text.split_whitespace().count() > 2
 }
 
-/// Parameter values may refer to other parameters, but not in a circle.
-fn check_parameter_cycles(arena: &ExprArena, params: &[FlatParam]) -> Result<(), FlattenError> {
+/// Parameter values may refer to other parameters, but not in a circle. Returns the parameters
+/// in an order where each comes after every parameter its value uses (depth-first post-order),
+/// which is the order parameter vectors are computed in.
+fn parameter_order(arena: &ExprArena, params: &[FlatParam]) -> Result<Vec<u32>, FlattenError> {
     #[derive(Clone, Copy, PartialEq)]
     enum Mark {
         New,
@@ -441,6 +444,7 @@ fn check_parameter_cycles(arena: &ExprArena, params: &[FlatParam]) -> Result<(),
         })
         .collect();
     let mut mark = vec![Mark::New; params.len()];
+    let mut order = Vec::with_capacity(params.len());
     for start in 0..params.len() {
         if mark[start] != Mark::New {
             continue;
@@ -473,9 +477,10 @@ fn check_parameter_cycles(arena: &ExprArena, params: &[FlatParam]) -> Result<(),
                 }
             } else {
                 mark[node] = Mark::Done;
+                order.push(node as u32);
                 path.pop();
             }
         }
     }
-    Ok(())
+    Ok(order)
 }

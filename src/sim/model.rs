@@ -102,7 +102,7 @@ impl CompiledModel {
             None => None,
         };
         debug_assert!(n_vars <= dae.n_outputs());
-        let param_order = dependency_order(&sys.arena, &sys.param_values);
+        let param_order = sys.param_order.iter().map(|&k| k as usize).collect();
         Ok(Self {
             name: sys.name,
             dae,
@@ -170,45 +170,4 @@ impl CompiledModel {
     pub fn n_vars(&self) -> usize {
         self.var_names.len()
     }
-}
-
-/// Topological order of parameters by the parameters their values use (cycles were rejected
-/// when flattening; any left would just be evaluated in index order).
-fn dependency_order(arena: &ExprArena, values: &[ExprId]) -> Vec<usize> {
-    let n = values.len();
-    let deps: Vec<Vec<usize>> = values
-        .iter()
-        .map(|&e| {
-            arena
-                .symbols(e)
-                .into_iter()
-                .filter_map(|s| match s {
-                    Symbol::Param(k) => Some(k as usize),
-                    _ => None,
-                })
-                .collect()
-        })
-        .collect();
-    let mut done = vec![false; n];
-    let mut order = Vec::with_capacity(n);
-    for start in 0..n {
-        let mut stack = vec![(start, 0usize)];
-        while let Some(&mut (k, ref mut next)) = stack.last_mut() {
-            if done[k] {
-                stack.pop();
-                continue;
-            }
-            if let Some(&d) = deps[k].get(*next) {
-                *next += 1;
-                if !done[d] && !stack.iter().any(|&(s, _)| s == d) {
-                    stack.push((d, 0));
-                }
-            } else {
-                done[k] = true;
-                order.push(k);
-                stack.pop();
-            }
-        }
-    }
-    order
 }
