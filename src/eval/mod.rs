@@ -17,6 +17,7 @@ mod dae;
 mod events;
 mod jacobian;
 mod ode;
+mod params;
 pub mod spec;
 mod system;
 mod tape;
@@ -27,6 +28,7 @@ mod tests;
 
 pub use dae::CompiledDae;
 pub use ode::CompiledOde;
+pub use params::ParamPrograms;
 pub use spec::{DaeSpec, EvalError, Location, OdeSpec, Point, TapeSize, TapeStats};
 pub use system::Workspace;
 

@@ -151,8 +151,6 @@ pub struct FlatModel {
     pub vars: Vec<FlatVar>,
     /// Parameters (`Symbol::Param(k)` is `params[k]`).
     pub params: Vec<FlatParam>,
-    /// Parameter indices ordered so each comes after those its value uses.
-    pub param_order: Vec<u32>,
     /// Equations.
     pub equations: Vec<FlatEquation>,
     /// Events.

@@ -189,7 +189,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             loc: p.loc.clone(),
         });
     }
-    let param_order = parameter_order(&arena, &params)?;
+    check_parameter_cycles(&arena, &params)?;
 
     let mut vars = Vec::with_capacity(decls.vars.len());
     for v in &decls.vars {
@@ -300,7 +300,6 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
         arena,
         vars,
         params,
-        param_order,
         equations,
         events,
     })
@@ -420,10 +419,8 @@ fn looks_like_expression(text: &str) -> bool {
     text.contains(['(', '+', ')']) || text.split_whitespace().count() > 2
 }
 
-/// Parameter values may refer to other parameters, but not in a circle. Returns the parameters
-/// in an order where each comes after every parameter its value uses (depth-first post-order),
-/// which is the order parameter vectors are computed in.
-fn parameter_order(arena: &ExprArena, params: &[FlatParam]) -> Result<Vec<u32>, FlattenError> {
+/// Parameter values may refer to other parameters, but not in a circle.
+fn check_parameter_cycles(arena: &ExprArena, params: &[FlatParam]) -> Result<(), FlattenError> {
     #[derive(Clone, Copy, PartialEq)]
     enum Mark {
         New,
@@ -444,7 +441,6 @@ fn parameter_order(arena: &ExprArena, params: &[FlatParam]) -> Result<Vec<u32>, 
         })
         .collect();
     let mut mark = vec![Mark::New; params.len()];
-    let mut order = Vec::with_capacity(params.len());
     for start in 0..params.len() {
         if mark[start] != Mark::New {
             continue;
@@ -477,10 +473,9 @@ fn parameter_order(arena: &ExprArena, params: &[FlatParam]) -> Result<Vec<u32>, 
                 }
             } else {
                 mark[node] = Mark::Done;
-                order.push(node as u32);
                 path.pop();
             }
         }
     }
-    Ok(order)
+    Ok(())
 }

@@ -409,7 +409,6 @@ pub fn run(mut flat: FlatModel, opts: ReduceOptions) -> Result<ReducedSystem, Re
         var_values,
         param_names,
         param_values: flat.params.iter().map(|p| p.value).collect(),
-        param_order: flat.param_order.clone(),
         param_units: flat
             .params
             .iter()

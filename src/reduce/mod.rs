@@ -126,8 +126,6 @@ pub struct ReducedSystem {
     pub param_names: Vec<String>,
     /// Parameter values as expressions of other parameters (defaults).
     pub param_values: Vec<ExprId>,
-    /// Parameter indices ordered so each comes after those its value uses.
-    pub param_order: Vec<u32>,
     /// Declared unit text and dimension of each parameter.
     pub param_units: Vec<(String, Dimension)>,
     /// Events.

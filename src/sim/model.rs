@@ -2,8 +2,8 @@
 //! different parameter vectors. Immutable and `Send + Sync`; each simulation makes its own
 //! workspace.
 
-use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec};
-use crate::expr::{CmpOp, ExprArena, ExprId, Symbol};
+use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
+use crate::expr::CmpOp;
 use crate::reduce::{ReducedSystem, StructureReport};
 use crate::units::Dimension;
 
@@ -44,12 +44,8 @@ pub struct CompiledModel {
     pub events: Vec<EventInfo>,
     /// What the structural simplification did.
     pub report: StructureReport,
-    /// Parameter default values and y start values live here as expressions of parameters.
-    arena: ExprArena,
-    param_values: Vec<ExprId>,
-    /// Parameters in an order where each comes after those its value uses.
-    param_order: Vec<usize>,
-    y_start: Vec<ExprId>,
+    /// Parameter defaults and start values, compiled (evaluated once per simulation).
+    programs: ParamPrograms,
 }
 
 impl CompiledModel {
@@ -102,7 +98,7 @@ impl CompiledModel {
             None => None,
         };
         debug_assert!(n_vars <= dae.n_outputs());
-        let param_order = sys.param_order.iter().map(|&k| k as usize).collect();
+        let programs = ParamPrograms::compile(&sys.arena, &sys.param_values, &sys.y_start)?;
         Ok(Self {
             name: sys.name,
             dae,
@@ -114,10 +110,7 @@ impl CompiledModel {
             param_units: sys.param_units,
             events,
             report: sys.report,
-            arena: sys.arena,
-            param_values: sys.param_values,
-            param_order,
-            y_start: sys.y_start,
+            programs,
         })
     }
 
@@ -139,31 +132,13 @@ impl CompiledModel {
     /// The parameter vector with some parameters set to given values; parameters whose default
     /// is an expression of others are recomputed from the new values.
     pub fn parameters_with(&self, overrides: &[(usize, f64)]) -> Vec<f64> {
-        let mut p = vec![0.0; self.param_values.len()];
-        for &k in &self.param_order {
-            p[k] = match overrides.iter().rev().find(|(i, _)| *i == k) {
-                Some(&(_, v)) => v,
-                None => self.arena.eval(self.param_values[k], &mut |s| match s {
-                    Symbol::Param(j) => p[j as usize],
-                    _ => f64::NAN,
-                }),
-            };
-        }
-        p
+        self.programs.parameters(overrides)
     }
 
     /// Start values of the y slots for parameters `p` (derivatives start at zero; the
     /// integrator makes them consistent).
     pub fn start_values(&self, p: &[f64]) -> Vec<f64> {
-        self.y_start
-            .iter()
-            .map(|&e| {
-                self.arena.eval(e, &mut |s| match s {
-                    Symbol::Param(j) => p[j as usize],
-                    _ => f64::NAN,
-                })
-            })
-            .collect()
+        self.programs.starts(p)
     }
 
     /// Number of recorded variables.
