@@ -115,10 +115,10 @@ fn bench(c: &mut Criterion) {
         let (_, m) = compile_file(&loader, &ladder_path(n), None).expect("ladder compiles");
         eprintln!(
             "rc_ladder_{n}: {} unknowns ({} states), {} recorded variables, tape {:?}",
-            m.y_names.len(),
-            m.n_states,
+            m.slots().len(),
+            m.n_states(),
             m.n_vars(),
-            m.dae.stats()
+            m.dae().stats()
         );
     }
 

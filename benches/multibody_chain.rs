@@ -75,11 +75,11 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for &n in &SIZES {
         let model = compile(n);
-        let stats = model.dae.stats();
+        let stats = model.dae().stats();
         println!(
             "chain {n:2}: {} IDA unknowns ({} states), residual tape {} instructions, Jacobian tape {}",
-            model.y_names.len(),
-            model.n_states,
+            model.slots().len(),
+            model.n_states(),
             stats.residual.instructions,
             stats.jacobian.instructions
         );
@@ -87,12 +87,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(compile(n)))
         });
         let p = model.default_parameters();
-        let ny = model.y_names.len();
+        let ny = model.slots().len();
         // A state with every joint moving and a guess for the accelerations.
         let y: Vec<f64> = (0..ny).map(|i| 0.1 + 0.01 * i as f64).collect();
         let yp: Vec<f64> = (0..ny).map(|i| 0.2 - 0.01 * i as f64).collect();
-        let modes = vec![false; model.dae.n_crossings()];
-        let mut ws = model.dae.workspace();
+        let modes = vec![false; model.dae().n_crossings()];
+        let mut ws = model.dae().workspace();
         let mut out = vec![0.0; ny];
         let mut jac = vec![0.0; ny * ny];
         g.bench_with_input(BenchmarkId::new("residual", n), &n, |b, _| {
@@ -104,7 +104,7 @@ fn bench(c: &mut Criterion) {
                     p: &p,
                     modes: &modes,
                 };
-                model.dae.residual(&mut ws, &at, &mut out);
+                model.dae().residual(&mut ws, &at, &mut out);
                 black_box(&out);
             })
         });
@@ -117,7 +117,7 @@ fn bench(c: &mut Criterion) {
                     p: &p,
                     modes: &modes,
                 };
-                model.dae.jacobian_dense(&mut ws, &at, 1.0, &mut jac);
+                model.dae().jacobian_dense(&mut ws, &at, 1.0, &mut jac);
                 black_box(&jac);
             })
         });

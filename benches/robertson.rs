@@ -198,11 +198,11 @@ fn sim_options() -> SimOptions {
 
 fn adapter<'m>(model: &'m CompiledModel, p: &[f64]) -> DaeAdapter<'m> {
     DaeAdapter {
-        model: &model.dae,
+        model: model.dae(),
         inputs: Inputs {
             p: p.to_vec(),
-            modes: vec![false; model.dae.n_crossings()],
-            ws: model.dae.workspace(),
+            modes: vec![false; model.dae().n_crossings()],
+            ws: model.dae().workspace(),
         },
     }
 }
@@ -230,14 +230,14 @@ fn bench(c: &mut Criterion) {
     let model = compiled();
     let slot = |name: &str| {
         model
-            .y_names
-            .iter()
-            .position(|n| n == name)
+            .slots()
+            .get(name)
             .expect("Robertson keeps y1, y2, y3 as unknowns")
+            .index()
     };
     let order = [slot("y1"), slot("y2"), slot("y3")];
     let p = model.default_parameters();
-    let k = ["k1", "k2", "k3"].map(|n| p[model.param_index(n).expect("rate constant")]);
+    let k = ["k1", "k2", "k3"].map(|n| p[model.param_id(n).expect("rate constant").index()]);
     assert_eq!(k, [0.04, 1e4, 3e7], "the file's rate constants");
     let sim_opts = sim_options();
     let ida_opts = ida_options(order);

@@ -23,7 +23,7 @@ fn swing(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 model
-                    .simulate(&file, 1.1, 1e-3, &[])
+                    .simulate(&file, 1.1, 1e-3, &model.params())
                     .expect("the swing runs"),
             )
         })

@@ -47,7 +47,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut curves = Vec::new();
     for (aero, color) in AeroModel::ALL.into_iter().zip(colors) {
         let model = FlightModel::new(aero)?;
-        let (result, sim) = model.trajectory(&launch, &Air::default(), &[], 0.02)?;
+        let (result, sim) = model.trajectory(&launch, &Air::default(), &model.params(), 0.02)?;
         let x = sim.series("ball.x").ok_or("no ball.x")?;
         let z = sim.series("ball.z").ok_or("no ball.z")?;
         let label = match aero {

@@ -40,25 +40,24 @@ fn f_v(w: f64, omega_max: f64) -> f64 {
 
 /// Runs `model` with parameters overridden by flat name, recording at `times` (and t_end).
 fn run(model: &CompiledModel, set: &[(&str, f64)], t_end: f64, times: Vec<f64>) -> SimResult {
-    let overrides: Vec<(usize, f64)> = set
-        .iter()
-        .map(|&(name, v)| {
-            let k = model
-                .param_index(name)
-                .unwrap_or_else(|| panic!("no parameter `{name}` in {}", model.name));
-            (k, v)
-        })
-        .collect();
-    let p = model.parameters_with(&overrides);
+    let mut overrides = model.param_set();
+    for &(name, v) in set {
+        let k = model
+            .param_id(name)
+            .unwrap_or_else(|| panic!("no parameter `{name}` in {}", model.name()));
+        overrides.set(k, v).expect("settable");
+    }
+    let p = overrides.values();
     let o = options(t_end, 1e-10, 1e-12, OutputTimes::Times(times));
-    simulate(model, &p, &o).unwrap_or_else(|e| panic!("{} with {set:?}: {e}", model.name))
+    simulate(model, &p, &o).unwrap_or_else(|e| panic!("{} with {set:?}: {e}", model.name()))
 }
 
 /// The value of a parameter after defaults and derived values are computed.
 fn param(model: &CompiledModel, p: &[f64], name: &str) -> f64 {
     p[model
-        .param_index(name)
-        .unwrap_or_else(|| panic!("no parameter `{name}`"))]
+        .param_id(name)
+        .unwrap_or_else(|| panic!("no parameter `{name}`"))
+        .index()]
 }
 
 /// Torque factor tau / T_m of the fully active Figure 2 generator held at joint rate `w`.
@@ -76,8 +75,8 @@ fn factor_at_rest_speed(model: &CompiledModel, t_m: f64, w: f64) -> f64 {
 fn generator_creates_no_state() {
     // The harness's only state is the work integral of the prescribed-motion flange.
     let (_, model) = compile(TORQUE_VELOCITY);
-    assert_eq!(model.n_states, 1, "states: {:?}", model.y_names);
-    assert_eq!(model.y_names, vec!["drive.W".to_string()]);
+    assert_eq!(model.n_states(), 1, "states: {:?}", model.slots());
+    assert_eq!(model.slots().as_slice(), vec!["drive.W".to_string()]);
 }
 
 #[test]
@@ -319,8 +318,8 @@ fn shoulder_split_at_the_optimal_ratio() {
     assert_eq!(param(&model, &p, "horizontal.T_m"), t_h);
     assert_eq!(param(&model, &p, "vertical.T_m"), t_v);
     // A changed ratio propagates: r = 1 splits evenly.
-    let k = model.param_index("split.r").expect("split.r");
-    let p1 = model.parameters_with(&[(k, 1.0)]);
+    let k = model.param_id("split.r").expect("split.r");
+    let p1 = model.param_set().set(k, 1.0).expect("settable").values();
     assert_abs(
         "T_h at r = 1",
         param(&model, &p1, "split.T_h"),

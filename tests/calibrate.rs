@@ -158,7 +158,7 @@ fn fit_from_a_perturbed_start_does_not_beat_the_committed_coefficients() {
 #[test]
 fn committed_residuals_are_what_the_docs_say() {
     let model = FlightModel::new(AeroModel::Calibrated).unwrap();
-    let c = compare(&model, &shots(), &[]).unwrap();
+    let c = compare(&model, &shots(), &model.params()).unwrap();
     let r = rms(&c);
     assert_eq!(
         format!("{:.2}", r.carry_yd),
@@ -193,7 +193,8 @@ fn committed_residuals_are_what_the_docs_say() {
 fn calibrated_model_is_the_most_faithful_and_the_default() {
     let data = shots();
     let fit = |aero| {
-        let c = compare(&FlightModel::new(aero).unwrap(), &data, &[]).unwrap();
+        let model = FlightModel::new(aero).unwrap();
+        let c = compare(&model, &data, &model.params()).unwrap();
         (weighted_sse(&c, 0.03), rms(&c))
     };
     let (j_cal, r_cal) = fit(AeroModel::Calibrated);
@@ -245,7 +246,7 @@ fn fit_aero_json_reports_every_model() {
     assert!((cd0 - committed[0]).abs() < 1e-15 * committed[0].abs());
     // The CLI's RMS is the library's.
     let model = FlightModel::new(AeroModel::Calibrated).unwrap();
-    let r = rms(&compare(&model, &shots(), &[]).unwrap());
+    let r = rms(&compare(&model, &shots(), &model.params()).unwrap());
     assert!((models[0]["rms"]["carry_yd"].as_f64().unwrap() - r.carry_yd).abs() < 1e-12);
 }
 

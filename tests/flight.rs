@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use fairway::golf::flight::{AeroModel, Air, FlightModel, FlightResult, Launch, LogProfile};
-use fairway::sim::SimResult;
+use fairway::sim::{ParamId, ParamSet, SimResult};
 
 /// Standard gravity, m/s^2 (3rd CGPM, 1901).
 const G: f64 = 9.80665;
@@ -24,8 +24,8 @@ fn fly(m: &FlightModel, launch: &Launch, air: &Air) -> FlightResult {
     m.fly(launch, air).expect("flight lands")
 }
 
-fn idx(m: &FlightModel, name: &str) -> usize {
-    m.parameter_index(name)
+fn idx(m: &FlightModel, name: &str) -> ParamId {
+    m.parameter_id(name)
         .unwrap_or_else(|| panic!("no parameter {name}"))
 }
 
@@ -35,17 +35,18 @@ fn col(res: &SimResult, name: &str) -> Vec<f64> {
 }
 
 /// Overrides that switch the calibrated model's drag, lift and spin decay off.
-fn vacuum(m: &FlightModel) -> Vec<(usize, f64)> {
-    [
+fn vacuum(m: &FlightModel) -> ParamSet<'_> {
+    let mut set = m.params();
+    for n in [
         "ball.cd0",
         "ball.cd_s",
         "ball.cd_re",
         "ball.cl1",
         "ball.k_decay",
-    ]
-    .iter()
-    .map(|n| (idx(m, n), 0.0))
-    .collect()
+    ] {
+        set.set(idx(m, n), 0.0).expect("settable");
+    }
+    set
 }
 
 #[test]
@@ -217,7 +218,9 @@ fn log_wind_profile_scales_the_wind_with_height() {
         }),
         ..Air::default()
     };
-    let (_, res) = m.trajectory(&paper_launch(), &air, &[], 0.05).unwrap();
+    let (_, res) = m
+        .trajectory(&paper_launch(), &air, &m.params(), 0.05)
+        .unwrap();
     let (z, fw, ux, vx) = (
         col(&res, "ball.z"),
         col(&res, "ball.fw"),
@@ -240,7 +243,7 @@ fn mechanical_energy_only_decreases_without_wind() {
     for aero in AeroModel::ALL {
         let m = model(aero);
         let (_, res) = m
-            .trajectory(&paper_launch(), &Air::default(), &[], 0.01)
+            .trajectory(&paper_launch(), &Air::default(), &m.params(), 0.01)
             .unwrap();
         let e = col(&res, "ball.E");
         // Drag power -1/2 rho A C_D V^3 < 0 and lift is perpendicular to v; the slack covers
@@ -259,7 +262,10 @@ fn coefficients_at(aero: AeroModel, v: f64, s: f64) -> (f64, f64, f64, f64) {
     let r = 0.04267 / 2.0;
     let a = 0.01; // nearly level, spin perpendicular to v: S = r w / V exactly
     let launch = Launch::from_monitor(v, a, 0.0, s * v / r, 0.0);
-    let over = [(idx(&m, "ball.rho"), 1.2), (idx(&m, "ball.mu"), 1.8e-5)];
+    let mut over = m.params();
+    over.set(idx(&m, "ball.rho"), 1.2)
+        .and_then(|o| o.set(idx(&m, "ball.mu"), 1.8e-5))
+        .expect("settable");
     let (_, res) = m.trajectory(&launch, &Air::default(), &over, 0.1).unwrap();
     let at0 = |n: &str| col(&res, n)[0];
     assert!((at0("ball.S") - s).abs() < 1e-12);
@@ -308,18 +314,22 @@ fn lyu_coefficients_match_the_published_fits_on_both_sides_of_32_mps() {
 fn atmosphere_defaults_are_isa_sea_level() {
     let m = model(AeroModel::Calibrated);
     let p = m.compiled().default_parameters();
-    let rho = p[idx(&m, "air.rho")];
-    let mu = p[idx(&m, "air.mu")];
+    let rho = p[idx(&m, "air.rho").index()];
+    let mu = p[idx(&m, "air.mu").index()];
     // ISA sea level density 1.2250 kg/m^3 and viscosity 1.7894e-5 Pa s (ICAO Doc 7488 table).
     // White's Sutherland constants (mu0 = 1.716e-5 at 273.15 K) give 1.78930e-5, 6e-5 below
     // the ISA's own Sutherland form (beta = 1.458e-6): tolerance 1e-4 relative.
     assert!((rho - 1.2250).abs() < 5e-5, "{rho}");
     assert!((mu - 1.7894e-5).abs() < 1.8e-9, "{mu}");
     // Saturated air at 15 degC is lighter: Buck e_w = 1704.6 Pa, rho = 1.20441 + 0.01282.
-    let sat = m.compiled().parameters_with(&[(idx(&m, "air.RH"), 1.0)]);
-    assert!((sat[idx(&m, "air.rho")] - 1.21721).abs() < 1e-4);
+    let sat = m
+        .params()
+        .set(idx(&m, "air.RH"), 1.0)
+        .expect("settable")
+        .values();
+    assert!((sat[idx(&m, "air.rho").index()] - 1.21721).abs() < 1e-4);
     // The ball gets the air's density.
-    assert_eq!(p[idx(&m, "ball.rho")], rho);
+    assert_eq!(p[idx(&m, "ball.rho").index()], rho);
 }
 
 #[test]
@@ -376,7 +386,7 @@ fn bad_inputs_are_errors_not_panics() {
     let down = Launch::from_monitor(60.0, -0.1, 0.0, 0.0, 0.0);
     assert!(m.fly(&down, &Air::default()).is_err());
     assert!(m
-        .trajectory(&paper_launch(), &Air::default(), &[], 0.0)
+        .trajectory(&paper_launch(), &Air::default(), &m.params(), 0.0)
         .is_err());
 }
 

@@ -21,7 +21,7 @@ fn table1_swing() -> &'static Swing {
         let model = SwingModel::builtin().unwrap_or_else(|e| panic!("golfer compiles: {e}"));
         let file = swing::table1().expect("table1.toml reads");
         model
-            .simulate(&file, 1.1, 1e-3, &[])
+            .simulate(&file, 1.1, 1e-3, &model.params())
             .unwrap_or_else(|e| panic!("Table-1 swing simulates: {e}"))
     })
 }
@@ -227,11 +227,11 @@ fn a_taller_golfer_is_a_parameter_change() {
     // from it (the compiled model is not rebuilt). The hip height is h_p H.
     let model = SwingModel::builtin().expect("golfer compiles");
     let c = model.compiled();
-    let k = c.param_index("H").expect("H");
-    let p = c.parameters_with(&[(k, 1.90)]);
-    let get = |n: &str| p[c.param_index(n).unwrap_or_else(|| panic!("{n}"))];
+    let k = c.param_id("H").expect("H");
+    let p = c.param_set().set(k, 1.90).expect("settable").values();
+    let get = |n: &str| p[c.param_id(n).unwrap_or_else(|| panic!("{n}")).index()];
     assert!(
-        (get("L_arm") / c.default_parameters()[c.param_index("L_arm").unwrap()] - 1.90 / 1.80)
+        (get("L_arm") / c.default_parameters()[c.param_id("L_arm").unwrap().index()] - 1.90 / 1.80)
             .abs()
             < 1e-12
     );

@@ -137,16 +137,14 @@ fn assert_unit_and_orthogonal(r: &SimResult, joint: &str) {
 }
 
 fn param(model: &CompiledModel, overrides: &[(&str, f64)]) -> Vec<f64> {
-    let o: Vec<(usize, f64)> = overrides
-        .iter()
-        .map(|(n, v)| {
-            let k = model
-                .param_index(n)
-                .unwrap_or_else(|| panic!("no parameter `{n}`"));
-            (k, *v)
-        })
-        .collect();
-    model.parameters_with(&o)
+    let mut o = model.param_set();
+    for (n, v) in overrides {
+        let k = model
+            .param_id(n)
+            .unwrap_or_else(|| panic!("no parameter `{n}`"));
+        o.set(k, *v).expect("settable");
+    }
+    o.values()
 }
 
 #[test]

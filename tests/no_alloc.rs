@@ -23,21 +23,21 @@ fn compiled(path: &str) -> CompiledModel {
 
 fn exercise_dae(model: &CompiledModel) {
     let p = model.default_parameters();
-    let n = model.dae.n_y();
+    let n = model.dae().n_y();
     let mut sys = DaeAdapter {
-        model: &model.dae,
+        model: model.dae(),
         inputs: Inputs {
             p,
-            modes: vec![false; model.dae.n_crossings()],
-            ws: model.dae.workspace(),
+            modes: vec![false; model.dae().n_crossings()],
+            ws: model.dae().workspace(),
         },
     };
     let y: Vec<f64> = (0..n).map(|i| 0.1 + 0.01 * i as f64).collect();
     let yp = vec![0.05; n];
     let mut res = vec![0.0; n];
     let mut jac = vec![0.0; n * n];
-    let mut roots = vec![0.0; model.dae.n_roots()];
-    let mut outs = vec![0.0; model.dae.n_outputs()];
+    let mut roots = vec![0.0; model.dae().n_roots()];
+    let mut outs = vec![0.0; model.dae().n_outputs()];
     assert_no_alloc(|| {
         for k in 0..100 {
             let t = 0.01 * k as f64;
@@ -52,14 +52,14 @@ fn exercise_dae(model: &CompiledModel) {
                 p: &sys.inputs.p,
                 modes: &sys.inputs.modes,
             };
-            model.dae.outputs(&mut sys.inputs.ws, &at, &mut outs);
+            model.dae().outputs(&mut sys.inputs.ws, &at, &mut outs);
         }
     });
     assert!(res.iter().all(|v| v.is_finite()));
 }
 
 fn exercise_ode(model: &CompiledModel) {
-    let ode = model.ode.as_ref().expect("the model is an ODE");
+    let ode = model.ode().expect("the model is an ODE");
     let n = ode.n_y();
     let mut sys = OdeAdapter {
         model: ode,

@@ -93,16 +93,24 @@ fn bounce_times_and_restitution_match_the_closed_form() {
 #[test]
 fn changed_parameters_move_the_bounces_as_predicted() {
     let (_, model) = compile(MODEL);
-    let e = model.param_index("e").expect("parameter e");
-    let h0 = model.param_index("h0").expect("parameter h0");
+    let e = model.param_id("e").expect("parameter e");
+    let h0 = model.param_id("h0").expect("parameter h0");
     // e = 0.5: bounces accumulate at 3 t_1 = 1.3548 s (Zeno); 1.31 s holds exactly five, so the
     // run stays clear of the accumulation point that no event-driven integrator can pass.
-    let r = run(&model, &model.parameters_with(&[(e, 0.5)]), 1.31);
+    let r = run(
+        &model,
+        &model.param_set().set(e, 0.5).expect("settable").values(),
+        1.31,
+    );
     assert_eq!(r.events.len(), 5, "events: {:?}", r.events);
     check_bounces(&r, 0.5, H0);
     // h0 = 2 m changes the start value h(0) = h0 as well (start values are expressions); the
     // bounces stretch by sqrt(2), so the fifth comes at 3.65 s.
-    let r = run(&model, &model.parameters_with(&[(h0, 2.0)]), 4.0);
+    let r = run(
+        &model,
+        &model.param_set().set(h0, 2.0).expect("settable").values(),
+        4.0,
+    );
     assert_rel("h(0)", series(&r, "h")[0], 2.0, 0.0);
     check_bounces(&r, 0.8, 2.0);
 }

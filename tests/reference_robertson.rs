@@ -58,7 +58,7 @@ const NAMES: [&str; 3] = ["y1", "y2", "y3"];
 fn run(model: &CompiledModel, o: &SimOptions) -> SimResult {
     match simulate(model, &model.default_parameters(), o) {
         Ok(r) => r,
-        Err(e) => panic!("{}: {e}", model.name),
+        Err(e) => panic!("{}: {e}", model.name()),
     }
 }
 
@@ -173,8 +173,8 @@ fn check_tight(r: &SimResult) {
 #[test]
 fn tight_tolerances_reproduce_the_high_accuracy_solution() {
     let (_, model) = compile(DAE_MODEL);
-    assert_eq!(model.n_states, 2);
-    assert_eq!(model.y_names.len(), 3, "y3 stays an algebraic unknown");
+    assert_eq!(model.n_states(), 2);
+    assert_eq!(model.slots().len(), 3, "y3 stays an algebraic unknown");
     let r = run(&model, &tight_options(SolverChoice::Ida));
     check_tight(&r);
 }
@@ -183,10 +183,10 @@ fn tight_tolerances_reproduce_the_high_accuracy_solution() {
 fn ode_form_with_cvode_bdf_gives_the_same_answers() {
     let (_, model) = compile(ODE_MODEL);
     assert!(
-        model.ode.is_some(),
+        model.ode().is_some(),
         "solve_explicit turns the DAE into an ODE"
     );
-    assert_eq!(model.y_names.len(), 2, "y3 is substituted away");
+    assert_eq!(model.slots().len(), 2, "y3 is substituted away");
     let mut o = tight_options(SolverChoice::CvodeBdf);
     o.atol_of.retain(|(n, _)| n != "y3");
     let r = run(&model, &o);

@@ -7,6 +7,7 @@ use fairway::flatten::Redeclare;
 use fairway::format::Loader;
 use fairway::model::Location;
 use fairway::pipeline::{compile_file_with, CompileOptions};
+use fairway::reduce::Verdict;
 use fairway::sim::{simulate, OutputTimes, SimOptions};
 
 fn options(t_end: f64) -> SimOptions {
@@ -28,10 +29,11 @@ fn a_linear_loop_is_solved_and_matches_the_thevenin_equivalent() {
     )
     .expect("compile");
     assert_eq!(
-        model.report.verdict, "ODE",
+        model.report().verdict,
+        Verdict::Ode,
         "the linear loop should be solved symbolically"
     );
-    assert_eq!(model.report.torn, 0);
+    assert_eq!(model.report().torn, 0);
     let r = simulate(&model, &model.default_parameters(), &options(0.05)).expect("simulate");
     // V_th = 12 V * 300/400 = 9 V, R_th = 25 + 100*300/400 = 100 ohm, tau = R_th C = 10 ms.
     let (v_th, tau) = (9.0, 100.0 * 100e-6);
@@ -59,10 +61,11 @@ fn a_nonlinear_loop_is_torn_to_one_unknown_and_obeys_kirchhoff() {
     )
     .expect("compile");
     assert_eq!(
-        model.report.torn, 1,
+        model.report().torn,
+        1,
         "one tearing variable for the nonlinear loop"
     );
-    assert_eq!(model.y_names.len(), 2, "the state c.v and one torn unknown");
+    assert_eq!(model.slots().len(), 2, "the state c.v and one torn unknown");
     let r = simulate(&model, &model.default_parameters(), &options(0.2)).expect("simulate");
     let get = |n: &str| r.series(n).unwrap_or_else(|| panic!("{n} recorded"));
     let (i1, i2, i3) = (get("r1.i"), get("r2.i"), get("r3.i"));

@@ -17,8 +17,8 @@ fn an_unquoted_dotted_key_reaches_the_deeper_parameter() {
         None,
     )
     .expect("compile");
-    let k = model.param_index("mid.inner.G").expect("parameter");
-    assert_eq!(model.default_parameters()[k], 3.0);
+    let k = model.param_id("mid.inner.G").expect("parameter");
+    assert_eq!(model.default_parameters()[k.index()], 3.0);
     let opts = SimOptions {
         t_end: 1.0,
         rtol: 1e-10,

@@ -18,8 +18,8 @@ fn an_accumulating_bounce_stops_with_a_zeno_error_at_the_accumulation_point() {
     )
     .expect("compile");
     let e = 0.5;
-    let k = model.param_index("e").expect("parameter e");
-    let p = model.parameters_with(&[(k, e)]);
+    let k = model.param_id("e").expect("parameter e");
+    let p = model.param_set().set(k, e).expect("settable").values();
     let opts = SimOptions {
         t_end: 3.0,
         rtol: 1e-10,

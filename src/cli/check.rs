@@ -40,9 +40,9 @@ fn preview(items: &[String], sep: &str, all: bool) -> String {
 pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     let path = model_path(&a.model);
     let (_, sys) = reduce_file(&loader(), &path, a.root.as_deref())?;
-    let r = &sys.report;
+    let r = sys.report();
     let mut out = String::new();
-    outln!(out, "model `{}` ({})", sys.name, path.display());
+    outln!(out, "model `{}` ({})", sys.name(), path.display());
     outln!(
         out,
         "  after flattening:      {} equations, {} variables, {} parameters",
@@ -69,7 +69,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         out,
         "  to the integrator:     {} residuals ({} states, {} algebraic)",
         r.residuals,
-        sys.n_states,
+        sys.n_states(),
         r.algebraic
     );
     outln!(

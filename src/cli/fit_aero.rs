@@ -13,6 +13,7 @@ use fairway::golf::calibrate::{
     N_PARAMS, PARAMETERS,
 };
 use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
+use fairway::sim::ParamSet;
 use serde_json::{json, Value};
 
 use super::{emit, outln, Failure};
@@ -105,11 +106,11 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
     }
     for aero in [AeroModel::SmitsSmith1994, AeroModel::Lyu2018] {
         let model = FlightModel::new(aero)?;
-        let comparisons = calibrate::compare(&model, &shots, &[])?;
+        let comparisons = calibrate::compare(&model, &shots, &model.params())?;
         rows.push(Row {
             name: aero.name().to_string(),
             objective: weighted_sse(&comparisons, settings.sigma_rel),
-            paper_carry_yd: paper_carry(&model, &[])?,
+            paper_carry_yd: paper_carry(&model, &model.params())?,
             comparisons,
         });
     }
@@ -145,13 +146,13 @@ fn row_of(
     Ok(Row {
         name: name.to_string(),
         objective: weighted_sse(&comparisons, settings.sigma_rel) + calibrate::penalty(values),
-        paper_carry_yd: paper_carry(cal.model(), &cal.overrides(values))?,
+        paper_carry_yd: paper_carry(cal.model(), &cal.overrides(values)?)?,
         comparisons,
     })
 }
 
 /// Carry of the paper's launch, yd.
-fn paper_carry(model: &FlightModel, overrides: &[(usize, f64)]) -> Result<f64, Failure> {
+fn paper_carry(model: &FlightModel, overrides: &ParamSet) -> Result<f64, Failure> {
     let (v, a, s) = PAPER_LAUNCH;
     let launch = Launch::from_monitor(
         v,

@@ -180,7 +180,7 @@ pub fn run(a: &FlightArgs) -> Result<(), Failure> {
     let r = match &a.output {
         Some(path) => {
             let (r, traj) = model
-                .trajectory(&launch, &air, &[], CSV_INTERVAL)
+                .trajectory(&launch, &air, &model.params(), CSV_INTERVAL)
                 .map_err(flight_failure)?;
             write_atomic(path, csv(&traj).as_bytes())?;
             r

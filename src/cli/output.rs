@@ -63,7 +63,7 @@ pub fn summary(model: &CompiledModel, result: &SimResult) -> Value {
         .collect();
     let s = &result.stats;
     json!({
-        "model": model.name,
+        "model": model.name(),
         "solver": result.solver,
         "t_final": result.times.last(),
         "stopped_by": result.stopped_by,
@@ -81,9 +81,9 @@ pub fn summary(model: &CompiledModel, result: &SimResult) -> Value {
             "last_step": s.last_step,
         },
         "structure": {
-            "states": model.n_states,
-            "unknowns": model.y_names.len(),
-            "verdict": model.report.verdict,
+            "states": model.n_states(),
+            "unknowns": model.slots().len(),
+            "verdict": model.report().verdict.to_string(),
         },
     })
 }

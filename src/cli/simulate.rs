@@ -7,7 +7,7 @@ use clap::Args;
 use fairway::format::SimulationDefaults;
 use fairway::model::Value;
 use fairway::pipeline::{compile_file_with, CompileOptions};
-use fairway::sim::{simulate, CompiledModel, OutputTimes, SimOptions, SolverChoice};
+use fairway::sim::{simulate, CompiledModel, OutputTimes, ParamSet, SimOptions, SolverChoice};
 use fairway::units::{quantity_in, Dimension};
 
 use super::output::{csv, summary, write_atomic};
@@ -179,36 +179,24 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
 }
 
 /// Parses `--set NAME=VALUE` against the model's parameters.
-pub(super) fn overrides(
-    model: &CompiledModel,
+pub(super) fn overrides<'m>(
+    model: &'m CompiledModel,
     sets: &[String],
-) -> Result<Vec<(usize, f64)>, Failure> {
-    let mut out = Vec::new();
+) -> Result<ParamSet<'m>, Failure> {
+    let mut out = model.param_set();
     for s in sets {
         let (name, value) = s
             .split_once('=')
             .ok_or_else(|| usage(anyhow!("--set `{s}`: expected NAME=VALUE")))?;
         let name = name.trim();
-        let k = model.param_index(name).ok_or_else(|| {
-            let close = model
-                .param_names
-                .iter()
-                .filter(|n| n.ends_with(name) || name.ends_with(n.as_str()))
-                .cloned()
-                .collect::<Vec<_>>();
-            usage(anyhow!(
-                "--set: model `{}` has no parameter `{name}`{}",
-                model.name,
-                if close.is_empty() {
-                    String::new()
-                } else {
-                    format!(" (did you mean {}?)", close.join(", "))
-                }
-            ))
-        })?;
-        let (unit, dim) = &model.param_units[k];
-        let v = quantity(value.trim(), dim, &format!("--set {name} (unit {unit})"))?;
-        out.push((k, v));
+        let k = out.id(name).map_err(|e| usage(anyhow!("--set: {e}")))?;
+        let info = &model.params()[k];
+        let v = quantity(
+            value.trim(),
+            &info.dim,
+            &format!("--set {name} (unit {})", info.unit),
+        )?;
+        out.set(k, v).map_err(|e| usage(anyhow!("--set: {e}")))?;
     }
     Ok(out)
 }
@@ -221,11 +209,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         redeclare: redeclarations(&a.redeclare)?,
     };
     let (file, model) = compile_file_with(&loader(), &path, &opts)?;
-    for w in &model.report.warnings {
+    for w in &model.report().warnings {
         eprintln!("warning: {w}");
     }
     let opts = options(a, &file.simulation)?;
-    let p = model.parameters_with(&overrides(&model, &a.set)?);
+    let p = overrides(&model, &a.set)?.values();
     let result = simulate(&model, &p, &opts)?;
     if let Some(out) = &a.output {
         write_atomic(out, csv(&result).as_bytes())?;
@@ -239,7 +227,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         outln!(
             out,
             "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events",
-            model.name,
+            model.name(),
             result.solver,
             result.times.last().copied().unwrap_or(opts.t_start),
             result.stats.steps,

@@ -73,9 +73,10 @@ impl ParamPrograms {
         })
     }
 
-    /// The parameter vector: defaults, with `overrides` (`(index, value)`; the last one wins)
-    /// applied and every parameter derived from an overridden one recomputed.
-    pub fn parameters(&self, overrides: &[(usize, f64)]) -> Vec<f64> {
+    /// The parameter vector: defaults, with `overrides[k]` (when `Some`) replacing parameter
+    /// `k`'s value and every parameter derived from an overridden one recomputed. `overrides`
+    /// has one entry per parameter (or is empty: the defaults).
+    pub fn parameters(&self, overrides: &[Option<f64>]) -> Vec<f64> {
         let mut p = vec![0.0; self.n_p];
         let mut out = Vec::new();
         for (ks, tape) in &self.levels {
@@ -92,11 +93,7 @@ impl ParamPrograms {
             tape.run(&mut regs, &[]);
             tape.store(&regs, &mut out);
             for (&k, &v) in ks.iter().zip(&out) {
-                p[k] = overrides
-                    .iter()
-                    .rev()
-                    .find(|(i, _)| *i == k)
-                    .map_or(v, |&(_, o)| o);
+                p[k] = overrides.get(k).copied().flatten().unwrap_or(v);
             }
         }
         p

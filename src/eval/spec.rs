@@ -81,13 +81,21 @@ impl fmt::Display for Location {
 /// Why a spec could not be compiled.
 #[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
 pub enum EvalError {
-    /// `Var(index)` or `Der(index)` with `index >= n_y`.
-    #[error("{location} uses {kind}({index}) but the layout has only {n_y} unknowns")]
+    /// `Var(index)` with `index >= n_y`.
+    #[error("{location} uses Var({index}) but the layout has only {n_y} unknowns")]
     VariableOutOfRange {
         /// Where the symbol was found.
         location: Location,
-        /// `"Var"` or `"Der"`.
-        kind: &'static str,
+        /// The offending index.
+        index: u32,
+        /// The layout's number of unknowns.
+        n_y: usize,
+    },
+    /// `Der(index)` with `index >= n_y`.
+    #[error("{location} uses Der({index}) but the layout has only {n_y} unknowns")]
+    DerivativeOutOfRange {
+        /// Where the symbol was found.
+        location: Location,
         /// The offending index.
         index: u32,
         /// The layout's number of unknowns.

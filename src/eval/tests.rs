@@ -500,7 +500,6 @@ fn layout_violations_are_reported_with_their_location() {
         err,
         EvalError::VariableOutOfRange {
             location: Location::Root(0),
-            kind: "Var",
             index: 5,
             n_y: 1
         }

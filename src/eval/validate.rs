@@ -37,14 +37,16 @@ pub(crate) fn check(
             };
             match s {
                 Symbol::Time => {}
-                Symbol::Var(j) | Symbol::Der(j) if j as usize >= layout.n_y => {
+                Symbol::Var(j) if j as usize >= layout.n_y => {
                     return Err(EvalError::VariableOutOfRange {
                         location,
-                        kind: if matches!(s, Symbol::Var(_)) {
-                            "Var"
-                        } else {
-                            "Der"
-                        },
+                        index: j,
+                        n_y: layout.n_y,
+                    });
+                }
+                Symbol::Der(j) if j as usize >= layout.n_y => {
+                    return Err(EvalError::DerivativeOutOfRange {
+                        location,
                         index: j,
                         n_y: layout.n_y,
                     });

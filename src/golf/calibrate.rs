@@ -47,6 +47,7 @@ use nlopt::{Algorithm, Nlopt, Target};
 pub use self::trackman::{from_si, load_shots, parse_shots, ClubShot, DataError};
 use super::flight::{AeroModel, FlightError, FlightModel, FlightResult};
 use super::launch::{Air, Launch};
+use crate::sim::{ParamId, ParamSet, ParamSetError};
 
 /// A fitted coefficient: its parameter name in `GolfBallCalibrated` and its box bounds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -217,6 +218,9 @@ pub enum CalibrateError {
         /// Why (boxed: a flight error is large and this enum travels in every `Result`).
         source: Box<FlightError>,
     },
+    /// A fitted parameter could not be set.
+    #[error(transparent)]
+    Parameter(#[from] ParamSetError),
     /// A parameter of [`PARAMETERS`] is not in the compiled calibrated model.
     #[error("the calibrated ball has no parameter `ball.{name}` (models/library/aero.toml)")]
     MissingParameter {
@@ -235,7 +239,7 @@ pub enum CalibrateError {
 pub fn compare(
     model: &FlightModel,
     shots: &[ClubShot],
-    overrides: &[(usize, f64)],
+    overrides: &ParamSet,
 ) -> Result<Vec<Comparison>, CalibrateError> {
     let air = Air::default();
     shots
@@ -366,7 +370,7 @@ pub struct Fit {
 pub struct Calibration {
     model: FlightModel,
     shots: Vec<ClubShot>,
-    slots: [usize; N_PARAMS],
+    slots: Vec<ParamId>,
 }
 
 impl Calibration {
@@ -377,12 +381,14 @@ impl Calibration {
                 club: "<compile>".into(),
                 source: Box::new(source),
             })?;
-        let mut slots = [0; N_PARAMS];
-        for (slot, spec) in slots.iter_mut().zip(PARAMETERS) {
-            *slot = model
-                .parameter_index(&format!("ball.{}", spec.name))
-                .ok_or(CalibrateError::MissingParameter { name: spec.name })?;
-        }
+        let slots = PARAMETERS
+            .iter()
+            .map(|spec| {
+                model
+                    .parameter_id(&format!("ball.{}", spec.name))
+                    .ok_or(CalibrateError::MissingParameter { name: spec.name })
+            })
+            .collect::<Result<Vec<ParamId>, _>>()?;
         Ok(Self {
             model,
             shots,
@@ -403,17 +409,21 @@ impl Calibration {
     /// The values committed in models/library/aero.toml (the model file's defaults).
     pub fn committed(&self) -> [f64; N_PARAMS] {
         let p = self.model.compiled().default_parameters();
-        self.slots.map(|k| p[k])
+        std::array::from_fn(|i| p[self.slots[i].index()])
     }
 
     /// The overrides that set the fitted parameters to `values`.
-    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> [(usize, f64); N_PARAMS] {
-        std::array::from_fn(|i| (self.slots[i], values[i]))
+    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> Result<ParamSet<'_>, ParamSetError> {
+        let mut set = self.model.params();
+        for (&k, &v) in self.slots.iter().zip(values) {
+            set.set(k, v)?;
+        }
+        Ok(set)
     }
 
     /// Measured against simulated for every club with `values`.
     pub fn compare(&self, values: &[f64; N_PARAMS]) -> Result<Vec<Comparison>, CalibrateError> {
-        compare(&self.model, &self.shots, &self.overrides(values))
+        compare(&self.model, &self.shots, &self.overrides(values)?)
     }
 
     /// The fit objective at `values` ([`FAILED_OBJECTIVE`] if a flight fails).

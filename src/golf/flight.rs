@@ -20,7 +20,10 @@ use crate::flatten::Redeclare;
 use crate::format::Loader;
 use crate::model::{Location, Value};
 use crate::pipeline::{compile_file_with, CompileOptions};
-use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
+use crate::sim::{
+    simulate, CompiledModel, FlatVarId, OutputTimes, ParamId, ParamSet, ParamSetError, SimError,
+    SimOptions, SimResult,
+};
 use crate::units::{quantity_in, Dimension};
 
 /// Path under which the flight model is built in.
@@ -90,6 +93,9 @@ pub enum FlightError {
     /// The integrator failed.
     #[error("flight simulation: {0}")]
     Simulate(#[from] SimError),
+    /// A launch, air or override parameter could not be set.
+    #[error("flight model: {0}")]
+    Parameter(#[from] ParamSetError),
     /// The ball was still in the air at the stop time.
     #[error("the ball did not land within {t_end} s")]
     NoLanding {
@@ -136,19 +142,19 @@ impl FlightResult {
     }
 }
 
-/// Parameter indices of the launch and air inputs.
+/// The parameters of the launch and air inputs.
 #[derive(Clone, Debug)]
-struct Slots {
-    position: [usize; 3],
-    velocity: [usize; 3],
-    spin: [usize; 3],
-    temperature: usize,
-    pressure: usize,
-    humidity: usize,
-    wind: [usize; 3],
-    log_profile: usize,
-    h_ref: usize,
-    roughness: usize,
+struct Inputs {
+    position: [ParamId; 3],
+    velocity: [ParamId; 3],
+    spin: [ParamId; 3],
+    temperature: ParamId,
+    pressure: ParamId,
+    humidity: ParamId,
+    wind: [ParamId; 3],
+    log_profile: ParamId,
+    h_ref: ParamId,
+    roughness: ParamId,
 }
 
 /// Column indices of the ball state in the recorded variables.
@@ -164,7 +170,7 @@ struct Columns {
 pub struct FlightModel {
     aero: AeroModel,
     model: CompiledModel,
-    slots: Slots,
+    inputs: Inputs,
     columns: Columns,
     options: SimOptions,
 }
@@ -200,15 +206,16 @@ impl FlightModel {
         }
         let p = |n: &str| {
             model
-                .param_index(n)
+                .param_id(n)
                 .ok_or_else(|| internal(format!("no parameter `{n}`")))
         };
         let v = |n: &str| {
             model
-                .var_index(n)
+                .var_id(n)
+                .map(FlatVarId::index)
                 .ok_or_else(|| internal(format!("no variable `{n}`")))
         };
-        let slots = Slots {
+        let inputs = Inputs {
             position: [p("x0")?, p("y0")?, p("z0")?],
             velocity: [p("vx0")?, p("vy0")?, p("vz0")?],
             spin: [p("wx0")?, p("wy0")?, p("wz0")?],
@@ -228,7 +235,7 @@ impl FlightModel {
         Ok(Self {
             aero,
             model,
-            slots,
+            inputs,
             columns,
             options,
         })
@@ -244,15 +251,20 @@ impl FlightModel {
         &self.model
     }
 
-    /// Index of a model parameter by its dotted name (e.g. `ball.cd0`, `z_land`), for
+    /// A model parameter by its dotted name (e.g. `ball.cd0`, `z_land`), for
     /// [`fly_with`](Self::fly_with) overrides.
-    pub fn parameter_index(&self, name: &str) -> Option<usize> {
-        self.model.param_index(name)
+    pub fn parameter_id(&self, name: &str) -> Option<ParamId> {
+        self.model.param_id(name)
+    }
+
+    /// The model's defaults, to set overrides in for [`fly_with`](Self::fly_with).
+    pub fn params(&self) -> ParamSet<'_> {
+        self.model.param_set()
     }
 
     /// Flies `launch` through `air`.
     pub fn fly(&self, launch: &Launch, air: &Air) -> Result<FlightResult, FlightError> {
-        self.fly_with(launch, air, &[])
+        self.fly_with(launch, air, &self.params())
     }
 
     /// Same, with extra parameter overrides (used by the calibration fit: coefficient
@@ -261,7 +273,7 @@ impl FlightModel {
         &self,
         launch: &Launch,
         air: &Air,
-        overrides: &[(usize, f64)],
+        overrides: &ParamSet,
     ) -> Result<FlightResult, FlightError> {
         let res = self.run(launch, air, overrides, OutputTimes::Times(Vec::new()))?;
         self.result(launch, &res)
@@ -273,7 +285,7 @@ impl FlightModel {
         &self,
         launch: &Launch,
         air: &Air,
-        overrides: &[(usize, f64)],
+        overrides: &ParamSet,
         dt: f64,
     ) -> Result<(FlightResult, SimResult), FlightError> {
         if !(dt.is_finite() && dt > 0.0) {
@@ -295,31 +307,31 @@ impl FlightModel {
         &self,
         launch: &Launch,
         air: &Air,
-        overrides: &[(usize, f64)],
+        overrides: &ParamSet,
         output: OutputTimes,
     ) -> Result<SimResult, FlightError> {
         launch.check()?;
         air.check()?;
-        let s = &self.slots;
-        let mut set: Vec<(usize, f64)> = Vec::with_capacity(20 + overrides.len());
+        let s = &self.inputs;
+        let mut set = self.params();
         for i in 0..3 {
-            set.push((s.position[i], launch.position[i]));
-            set.push((s.velocity[i], launch.velocity[i]));
-            set.push((s.spin[i], launch.spin[i]));
-            set.push((s.wind[i], air.wind[i]));
+            set.set(s.position[i], launch.position[i])?
+                .set(s.velocity[i], launch.velocity[i])?
+                .set(s.spin[i], launch.spin[i])?
+                .set(s.wind[i], air.wind[i])?;
         }
-        set.push((s.temperature, air.temperature));
-        set.push((s.pressure, air.pressure));
-        set.push((s.humidity, air.humidity));
+        set.set(s.temperature, air.temperature)?
+            .set(s.pressure, air.pressure)?
+            .set(s.humidity, air.humidity)?;
         if let Some(profile) = &air.log_profile {
-            set.push((s.log_profile, 1.0));
-            set.push((s.h_ref, profile.reference_height));
-            set.push((s.roughness, profile.roughness));
+            set.set(s.log_profile, 1.0)?
+                .set(s.h_ref, profile.reference_height)?
+                .set(s.roughness, profile.roughness)?;
         } else {
-            set.push((s.log_profile, 0.0));
+            set.set(s.log_profile, 0.0)?;
         }
-        set.extend_from_slice(overrides);
-        let p = self.model.parameters_with(&set);
+        set.apply(overrides)?;
+        let p = set.values();
         let opts = SimOptions {
             output,
             ..self.options.clone()

@@ -3,7 +3,7 @@
 //! driven by the generator timings of a swing file (`models/golf/swings/table1.toml`).
 //!
 //! [`SwingModel::new`] compiles the golfer once; [`SwingModel::simulate`] writes a swing's
-//! timings into the parameter vector (`CompiledModel::parameters_with`) and integrates from
+//! timings into the parameter vector (a `sim::ParamSet`) and integrates from
 //! address. Files: [`file`] (swing files and the derived timings), [`metrics`] (top of the
 //! backswing, tempo, lowest point, energy balance).
 
@@ -21,7 +21,10 @@ use crate::flatten::{flatten_with, Redeclare};
 use crate::format::Loader;
 use crate::model::Location;
 use crate::reduce::{reduce, ReduceOptions};
-use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
+use crate::sim::{
+    simulate, CompiledModel, FlatVarId, OutputTimes, ParamSet, ParamSetError, SimError, SimOptions,
+    SimResult,
+};
 
 /// Path under which the golfer model is built in.
 pub const GOLFER_MODEL: &str = "<built-in>/models/golf/golfer.toml";
@@ -78,6 +81,9 @@ pub enum SwingError {
     /// A bad swing file.
     #[error(transparent)]
     File(#[from] SwingFileError),
+    /// A timing or override parameter could not be set.
+    #[error(transparent)]
+    Parameter(#[from] ParamSetError),
     /// The integrator failed.
     #[error("swing simulation: {0}")]
     Simulate(#[from] SimError),
@@ -214,12 +220,12 @@ impl SwingModel {
         let reduced = reduce(flat, opts).map_err(crate::pipeline::Error::from)?;
         let model = CompiledModel::compile(reduced).map_err(crate::pipeline::Error::from)?;
         let k = model
-            .param_index("tau_deact")
+            .param_id("tau_deact")
             .ok_or_else(|| SwingError::Missing {
                 kind: "parameter",
                 name: "tau_deact".into(),
             })?;
-        let tau_deact = model.default_parameters()[k];
+        let tau_deact = model.default_parameters()[k.index()];
         let this = Self { model, tau_deact };
         for (_, var) in csv_columns() {
             this.var(&var)?;
@@ -240,31 +246,37 @@ impl SwingModel {
 
     fn var(&self, name: &str) -> Result<usize, SwingError> {
         self.model
-            .var_index(name)
+            .var_id(name)
+            .map(FlatVarId::index)
             .ok_or_else(|| SwingError::Missing {
                 kind: "variable",
                 name: name.into(),
             })
     }
 
-    /// The parameter overrides that give the golfer `timings`, plus `extra` (applied last).
+    /// The golfer's defaults, to set overrides in for [`simulate`](Self::simulate).
+    pub fn params(&self) -> ParamSet<'_> {
+        self.model.param_set()
+    }
+
+    /// The parameters that give the golfer `timings`, plus `extra` (applied last).
     pub fn overrides(
         &self,
         timings: &SwingTimings,
-        extra: &[(usize, f64)],
-    ) -> Result<Vec<(usize, f64)>, SwingError> {
-        let mut set = Vec::new();
+        extra: &ParamSet,
+    ) -> Result<ParamSet<'_>, SwingError> {
+        let mut set = self.params();
         for (name, value) in timings.assignments() {
             let k = self
                 .model
-                .param_index(name)
+                .param_id(name)
                 .ok_or_else(|| SwingError::Missing {
                     kind: "parameter",
                     name: name.into(),
                 })?;
-            set.push((k, value));
+            set.set(k, value)?;
         }
-        set.extend_from_slice(extra);
+        set.apply(extra)?;
         Ok(set)
     }
 
@@ -276,7 +288,7 @@ impl SwingModel {
         swing: &SwingFile,
         t_end: f64,
         dt: f64,
-        extra: &[(usize, f64)],
+        extra: &ParamSet,
     ) -> Result<Swing, SwingError> {
         if !(t_end.is_finite() && t_end > 0.0) {
             return Err(SwingError::BadInput {
@@ -289,9 +301,7 @@ impl SwingModel {
             });
         }
         let timings = swing.timings(self.tau_deact)?;
-        let p = self
-            .model
-            .parameters_with(&self.overrides(&timings, extra)?);
+        let p = self.overrides(&timings, extra)?.values();
         let opts = SimOptions {
             t_end,
             rtol: RTOL,

@@ -39,6 +39,7 @@ use nlopt::{Algorithm, Nlopt, Target};
 use serde::Serialize;
 
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
+use crate::sim::{FlatVarId, ParamId, ParamSet, ParamSetError};
 
 /// The paper's clubhead speed at impact: 164 km/h (seed section 3), m/s.
 pub const TARGET_IMPACT_SPEED_MPS: f64 = 164.0 / 3.6;
@@ -357,7 +358,7 @@ pub struct Fit {
 pub struct SwingCalibration {
     model: SwingModel,
     swing: SwingFile,
-    slots: [usize; N_PARAMS],
+    slots: Vec<ParamId>,
     head_z: usize,
     head_v: [usize; 3],
     joints: [usize; 6],
@@ -367,14 +368,16 @@ impl SwingCalibration {
     /// Uses `model` swung with `swing`'s timings (the paper's: `swing::table1()`).
     pub fn new(model: SwingModel, swing: SwingFile) -> Result<Self, SwingCalibrateError> {
         let c = model.compiled();
-        let mut slots = [0; N_PARAMS];
-        for (slot, p) in slots.iter_mut().zip(PARAMETERS) {
-            *slot = c
-                .param_index(p.name)
-                .ok_or(SwingCalibrateError::MissingParameter { name: p.name })?;
-        }
+        let slots = PARAMETERS
+            .iter()
+            .map(|p| {
+                c.param_id(p.name)
+                    .ok_or(SwingCalibrateError::MissingParameter { name: p.name })
+            })
+            .collect::<Result<Vec<ParamId>, _>>()?;
         let var = |name: &'static str| {
-            c.var_index(name)
+            c.var_id(name)
+                .map(FlatVarId::index)
                 .ok_or(SwingCalibrateError::MissingVariable { name })
         };
         let head_z = var("head_pos.r_z")?;
@@ -400,19 +403,22 @@ impl SwingCalibration {
     /// The values in the compiled golfer file (its defaults), in the order of [`PARAMETERS`].
     pub fn committed(&self) -> [f64; N_PARAMS] {
         let p = self.model.compiled().default_parameters();
-        self.slots.map(|k| p[k])
+        std::array::from_fn(|i| p[self.slots[i].index()])
     }
 
     /// The parameter overrides that set the fitted parameters to `values`.
-    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> [(usize, f64); N_PARAMS] {
-        std::array::from_fn(|i| (self.slots[i], values[i]))
+    pub fn overrides(&self, values: &[f64; N_PARAMS]) -> Result<ParamSet<'_>, ParamSetError> {
+        let mut set = self.model.params();
+        for (&k, &v) in self.slots.iter().zip(values) {
+            set.set(k, v)?;
+        }
+        Ok(set)
     }
 
     /// Swings the golfer with `values` and the fixed timings.
     pub fn swing(&self, values: &[f64; N_PARAMS]) -> Result<Swing, SwingCalibrateError> {
-        Ok(self
-            .model
-            .simulate(&self.swing, T_END, DT, &self.overrides(values))?)
+        let set = self.overrides(values).map_err(SwingError::from)?;
+        Ok(self.model.simulate(&self.swing, T_END, DT, &set)?)
     }
 
     /// The outcome of a simulated swing (impact as in the module doc).

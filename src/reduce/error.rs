@@ -6,6 +6,7 @@ use std::fmt;
 use thiserror::Error;
 
 use crate::model::Location;
+use crate::structure::StructureError;
 
 /// A variable named in a structural error.
 #[derive(Clone, Debug)]
@@ -97,7 +98,28 @@ pub enum ReduceError {
         /// Where the event is declared.
         loc: Location,
     },
-    /// A bug-level inconsistency reported instead of panicking.
-    #[error("internal error in structural analysis: {0}")]
-    Internal(String),
+    /// The incidence graph handed to `structure` was malformed (a bug in `reduce`, reported
+    /// instead of panicking).
+    #[error("internal error in structural analysis: {source}")]
+    InvalidGraph {
+        /// What `structure` rejected.
+        #[source]
+        source: StructureError,
+    },
+    /// The layout has a different number of residuals than unknowns although the blocks were
+    /// square (a bug in `reduce`, reported instead of panicking).
+    #[error("internal error in structural analysis: {residuals} residuals for {unknowns} unknowns after causalization")]
+    NotSquare {
+        /// Residuals reaching the integrator.
+        residuals: usize,
+        /// Slots of the layout.
+        unknowns: usize,
+    },
+    /// A flat variable is neither a slot nor solved (a bug in `reduce`, reported instead of
+    /// panicking).
+    #[error("internal error in structural analysis: variable {var} has no value")]
+    Unsolved {
+        /// Its flat name.
+        var: String,
+    },
 }

@@ -4,6 +4,8 @@ use thiserror::Error;
 
 use fairway_solver::SolverError;
 
+use super::options::OptionsError;
+
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
 pub enum SimError {
@@ -17,8 +19,8 @@ pub enum SimError {
         source: SolverError,
     },
     /// Bad settings (negative tolerance, stop before start, wrong parameter count...).
-    #[error("{0}")]
-    Options(String),
+    #[error(transparent)]
+    Options(#[from] OptionsError),
     /// CVODE was asked for a model that is not an explicit ODE.
     #[error("model `{0}` is a DAE (it keeps algebraic unknowns or implicit derivatives); use --solver ida or auto")]
     NotAnOde(String),

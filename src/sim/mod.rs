@@ -1,15 +1,19 @@
-//! Simulation: the compiled model ([`model`]), its integrator adapters ([`adapter`]), settings
-//! ([`options`]), the event loop ([`run`]) and results ([`result`]).
+//! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
+//! adapters ([`adapter`]), settings ([`options`]), the event loop ([`run`]) and results
+//! ([`result`]).
 
 pub mod adapter;
 pub mod error;
 pub mod model;
 pub mod options;
+pub mod params;
 pub mod result;
 pub mod run;
 
+pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use error::SimError;
-pub use model::CompiledModel;
-pub use options::{OutputTimes, SimOptions, SolverChoice};
+pub use model::{CompiledModel, EventInfo};
+pub use options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
+pub use params::{ParamSet, ParamSetError};
 pub use result::{EventRecord, SimResult};
 pub use run::simulate;

@@ -1,22 +1,29 @@
 //! The compiled model: compiled once from a model file, then simulated many times with
 //! different parameter vectors. Immutable and `Send + Sync`; each simulation makes its own
 //! workspace.
+//!
+//! Besides the evaluators it keeps one names table per kind of index (slots, flat variables,
+//! parameters, events), each looked up by name through a hash map built once; the ids they hand
+//! out are typed ([`SlotId`], [`FlatVarId`], [`ParamId`], [`EventId`]), so a column of the
+//! recorded trajectory cannot be used as a parameter. Parameter vectors are built with
+//! [`ParamSet`].
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
-use crate::expr::CmpOp;
-use crate::reduce::{ReducedSystem, StructureReport};
-use crate::units::Dimension;
+use crate::expr::{CmpOp, ExprId};
+use crate::reduce::{
+    EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, StructureReport, Table,
+};
 
-/// An event as the simulator needs it.
+use super::params::ParamSet;
+
+/// An event as the simulator needs it (its name is in [`CompiledModel::events`]).
 #[derive(Clone, Debug)]
 pub struct EventInfo {
-    /// Name for reports.
-    pub name: String,
     /// SUNDIALS root direction: −1 when the condition `lhs < rhs` becomes true (lhs − rhs
     /// falls through zero), +1 for `lhs > rhs`.
     pub direction: i32,
-    /// `(y slot, index into the outputs)` of each re-initialisation.
-    pub reinit: Vec<(usize, usize)>,
+    /// `(slot, index into the outputs)` of each re-initialisation.
+    pub reinit: Vec<(SlotId, usize)>,
     /// Whether the simulation stops.
     pub stop: bool,
 }
@@ -24,26 +31,15 @@ pub struct EventInfo {
 /// A model ready to simulate.
 #[derive(Clone, Debug)]
 pub struct CompiledModel {
-    /// Model name.
-    pub name: String,
-    /// The residual system (always available; IDA integrates it).
-    pub dae: CompiledDae,
-    /// The explicit ODE form, when the model reduced to one (CVODE integrates it).
-    pub ode: Option<CompiledOde>,
-    /// Names of the y slots.
-    pub y_names: Vec<String>,
-    /// Number of states (the first y slots).
-    pub n_states: usize,
-    /// Names of the recorded variables (every flat variable).
-    pub var_names: Vec<String>,
-    /// Parameter names.
-    pub param_names: Vec<String>,
-    /// Declared unit text and dimension of each parameter (values are SI).
-    pub param_units: Vec<(String, Dimension)>,
-    /// Events, in the order of the user root functions.
-    pub events: Vec<EventInfo>,
-    /// What the structural simplification did.
-    pub report: StructureReport,
+    name: String,
+    dae: CompiledDae,
+    ode: Option<CompiledOde>,
+    slots: Names<SlotId>,
+    n_states: usize,
+    vars: Names<FlatVarId>,
+    params: ParamTable,
+    events: Table<EventId, EventInfo>,
+    report: StructureReport,
     /// Parameter defaults and start values, compiled (evaluated once per simulation).
     programs: ParamPrograms,
 }
@@ -51,46 +47,48 @@ pub struct CompiledModel {
 impl CompiledModel {
     /// Compiles the reduced system into evaluators.
     pub fn compile(mut sys: ReducedSystem) -> Result<Self, EvalError> {
-        let n_p = sys.param_names.len();
-        let n_vars = sys.var_values.len();
-        let mut outputs = sys.var_values.clone();
-        let mut roots = Vec::with_capacity(sys.events.len());
-        let mut events = Vec::with_capacity(sys.events.len());
-        for ev in &sys.events {
-            roots.push(sys.arena.sub(ev.lhs, ev.rhs));
-            let mut reinit = Vec::new();
-            for &(slot, value) in &ev.reinit {
-                reinit.push((slot, outputs.len()));
-                outputs.push(value);
-            }
-            events.push(EventInfo {
-                name: ev.name.clone(),
-                direction: match ev.cmp {
-                    CmpOp::Lt | CmpOp::Le => -1,
-                    CmpOp::Gt | CmpOp::Ge => 1,
-                },
-                reinit,
-                stop: ev.stop,
-            });
-        }
-        let n_y = sys.y_names.len();
+        let n_p = sys.params().len();
+        let n_vars = sys.var_values().len();
+        let mut outputs: Vec<ExprId> = sys.var_values().iter().map(|e| e.id()).collect();
+        let ids: Vec<EventId> = sys.events().names().ids().collect();
+        let roots: Vec<ExprId> = ids.into_iter().map(|k| sys.crossing(k).id()).collect();
+        // Each re-initialisation value is one more output, after the recorded variables.
+        let events = sys.events().map(|ev| EventInfo {
+            direction: match ev.cmp {
+                CmpOp::Lt | CmpOp::Le => -1,
+                CmpOp::Gt | CmpOp::Ge => 1,
+            },
+            reinit: ev
+                .reinit
+                .iter()
+                .map(|&(slot, value)| {
+                    outputs.push(value.id());
+                    (slot, outputs.len() - 1)
+                })
+                .collect(),
+            stop: ev.stop,
+        });
+        let ids = |es: &[crate::reduce::SlotExpr]| es.iter().map(|e| e.id()).collect::<Vec<_>>();
+        let n_y = sys.slots().len();
+        let residuals = ids(sys.residuals());
+        let rhs = sys.ode_rhs().map(ids);
         let dae = CompiledDae::compile(
-            &mut sys.arena,
+            sys.arena_mut(),
             &DaeSpec {
                 n_y,
                 n_p,
-                residuals: sys.residuals.clone(),
+                residuals,
                 roots: roots.clone(),
                 outputs: outputs.clone(),
             },
         )?;
-        let ode = match &sys.ode_rhs {
+        let ode = match rhs {
             Some(rhs) => Some(CompiledOde::compile(
-                &mut sys.arena,
+                sys.arena_mut(),
                 &OdeSpec {
                     n_y,
                     n_p,
-                    rhs: rhs.clone(),
+                    rhs,
                     roots,
                     outputs,
                 },
@@ -98,41 +96,91 @@ impl CompiledModel {
             None => None,
         };
         debug_assert!(n_vars <= dae.n_outputs());
-        let programs = ParamPrograms::compile(&sys.arena, &sys.param_values, &sys.y_start)?;
+        let programs =
+            ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &ids(sys.starts()))?;
+        let t = sys.into_tables();
         Ok(Self {
-            name: sys.name,
+            name: t.name,
             dae,
             ode,
-            y_names: sys.y_names,
-            n_states: sys.n_states,
-            var_names: sys.var_names,
-            param_names: sys.param_names,
-            param_units: sys.param_units,
+            slots: t.slots,
+            n_states: t.n_states,
+            vars: t.vars,
+            params: t.params,
             events,
-            report: sys.report,
+            report: t.report,
             programs,
         })
     }
 
-    /// Index of a parameter by its dotted name.
-    pub fn param_index(&self, name: &str) -> Option<usize> {
-        self.param_names.iter().position(|n| n == name)
+    /// Model name.
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
-    /// Index of a recorded variable by its dotted name.
-    pub fn var_index(&self, name: &str) -> Option<usize> {
-        self.var_names.iter().position(|n| n == name)
+    /// The residual system (always available; IDA integrates it).
+    pub fn dae(&self) -> &CompiledDae {
+        &self.dae
+    }
+
+    /// The explicit ODE form, when the model reduced to one (CVODE integrates it).
+    pub fn ode(&self) -> Option<&CompiledOde> {
+        self.ode.as_ref()
+    }
+
+    /// Names of the integrator slots (states first).
+    pub fn slots(&self) -> &Names<SlotId> {
+        &self.slots
+    }
+
+    /// Number of states (the first slots).
+    pub fn n_states(&self) -> usize {
+        self.n_states
+    }
+
+    /// Names of the recorded variables (every flat variable; the columns of a result).
+    pub fn vars(&self) -> &Names<FlatVarId> {
+        &self.vars
+    }
+
+    /// Number of recorded variables.
+    pub fn n_vars(&self) -> usize {
+        self.vars.len()
+    }
+
+    /// A recorded variable by its dotted name.
+    pub fn var_id(&self, name: &str) -> Option<FlatVarId> {
+        self.vars.get(name)
+    }
+
+    /// The parameters: names, declared units (values are SI) and whether each may be set.
+    pub fn params(&self) -> &ParamTable {
+        &self.params
+    }
+
+    /// A parameter by its dotted name.
+    pub fn param_id(&self, name: &str) -> Option<ParamId> {
+        self.params.get(name)
+    }
+
+    /// Events, in the order of the user root functions.
+    pub fn events(&self) -> &Table<EventId, EventInfo> {
+        &self.events
+    }
+
+    /// What the structural simplification did.
+    pub fn report(&self) -> &StructureReport {
+        &self.report
+    }
+
+    /// The defaults of the model file, to override some of ([`ParamSet::set`]).
+    pub fn param_set(&self) -> ParamSet<'_> {
+        ParamSet::new(self)
     }
 
     /// The parameter vector with the defaults of the model file.
     pub fn default_parameters(&self) -> Vec<f64> {
-        self.parameters_with(&[])
-    }
-
-    /// The parameter vector with some parameters set to given values; parameters whose default
-    /// is an expression of others are recomputed from the new values.
-    pub fn parameters_with(&self, overrides: &[(usize, f64)]) -> Vec<f64> {
-        self.programs.parameters(overrides)
+        self.programs.parameters(&[])
     }
 
     /// Start values of the y slots for parameters `p` (derivatives start at zero; the
@@ -141,8 +189,8 @@ impl CompiledModel {
         self.programs.starts(p)
     }
 
-    /// Number of recorded variables.
-    pub fn n_vars(&self) -> usize {
-        self.var_names.len()
+    /// The compiled parameter programs (for [`ParamSet::values`]).
+    pub(super) fn programs(&self) -> &ParamPrograms {
+        &self.programs
     }
 }

@@ -1,4 +1,6 @@
-//! Simulation settings.
+//! Simulation settings, and why a set of them (with a parameter vector) cannot run.
+
+use thiserror::Error;
 
 /// Which integrator runs the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,4 +93,71 @@ impl Default for SimOptions {
             algebraic_error_test: true,
         }
     }
+}
+
+/// Settings or inputs a simulation refuses before it starts.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum OptionsError {
+    /// The parameter vector does not fit the model.
+    #[error("{given} parameter values for {expected} parameters")]
+    ParameterCount {
+        /// Values passed.
+        given: usize,
+        /// Parameters of the model.
+        expected: usize,
+    },
+    /// A parameter value is NaN or infinite.
+    #[error("parameter `{name}` is not finite ({value})")]
+    ParameterNotFinite {
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The interval is empty, reversed or not finite.
+    #[error("the stop time ({t_end}) must be after the start time ({t_start})")]
+    TimeSpan {
+        /// Start time, s.
+        t_start: f64,
+        /// Stop time, s.
+        t_end: f64,
+    },
+    /// A scalar tolerance is not positive and finite.
+    #[error("tolerances must be positive (rtol {rtol}, atol {atol})")]
+    Tolerances {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+    /// `OutputTimes::Interval` with a spacing that is not positive and finite.
+    #[error("output interval must be positive ({dt})")]
+    OutputInterval {
+        /// The spacing, s.
+        dt: f64,
+    },
+    /// `OutputTimes::Times` not finite or not ascending.
+    #[error("output times must be finite and ascending")]
+    OutputTimes,
+    /// A per-unknown absolute tolerance for a name that is not an integrator unknown.
+    #[error(
+        "absolute tolerance given for `{name}`, which is not an integrator unknown of `{model}` (unknowns: {})",
+        .unknowns.join(", ")
+    )]
+    UnknownAtol {
+        /// The name given.
+        name: String,
+        /// Model name.
+        model: String,
+        /// The integrator unknowns.
+        unknowns: Vec<String>,
+    },
+    /// A per-unknown absolute tolerance that is not positive and finite.
+    #[error("absolute tolerance of `{name}` must be positive ({atol})")]
+    BadAtol {
+        /// The unknown.
+        name: String,
+        /// The tolerance given.
+        atol: f64,
+    },
 }

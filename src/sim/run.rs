@@ -8,11 +8,12 @@ use fairway_solver::{
 use super::adapter::{DaeAdapter, Inputs, Integrator, OdeAdapter};
 use super::error::SimError;
 use super::model::CompiledModel;
-use super::options::{OutputTimes, SimOptions, SolverChoice};
+use super::options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
 use super::result::{EventRecord, SimResult};
 use crate::eval::Point;
 
-/// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`]).
+/// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`] and
+/// [`ParamSet`](super::ParamSet)).
 pub fn simulate(
     model: &CompiledModel,
     p: &[f64],
@@ -20,7 +21,7 @@ pub fn simulate(
 ) -> Result<SimResult, SimError> {
     validate(model, p, opts)?;
     let y0 = model.start_values(p);
-    for (name, &v) in model.y_names.iter().zip(&y0) {
+    for (name, &v) in model.slots().as_slice().iter().zip(&y0) {
         if !v.is_finite() {
             return Err(SimError::BadStart {
                 name: name.clone(),
@@ -31,11 +32,11 @@ pub fn simulate(
     let times = output_times(opts);
     let first_out = times.first().copied().unwrap_or(opts.t_end);
     let solver_err = |source: SolverError| SimError::Solver {
-        model: model.name.clone(),
+        model: model.name().to_string(),
         source,
     };
     let choice = match opts.solver {
-        SolverChoice::Auto if model.ode.is_some() => SolverChoice::CvodeBdf,
+        SolverChoice::Auto if model.ode().is_some() => SolverChoice::CvodeBdf,
         SolverChoice::Auto => SolverChoice::Ida,
         other => other,
     };
@@ -43,7 +44,8 @@ pub fn simulate(
     // evaluator that integrates: the DAE's or the ODE's tapes number them).
     let directions = |n_crossings: usize| -> Vec<i32> {
         model
-            .events
+            .events()
+            .items()
             .iter()
             .map(|e| e.direction)
             .chain(std::iter::repeat_n(0, n_crossings))
@@ -57,8 +59,8 @@ pub fn simulate(
         SolverChoice::Ida | SolverChoice::Auto => {
             let mut inputs = Inputs {
                 p: p.to_vec(),
-                modes: vec![false; model.dae.n_crossings()],
-                ws: model.dae.workspace(),
+                modes: vec![false; model.dae().n_crossings()],
+                ws: model.dae().workspace(),
             };
             let yp0 = vec![0.0; y0.len()];
             let at = Point {
@@ -68,11 +70,11 @@ pub fn simulate(
                 p,
                 modes: &[],
             };
-            let mut modes = vec![false; model.dae.n_crossings()];
-            model.dae.conditions(&mut inputs.ws, &at, &mut modes);
+            let mut modes = vec![false; model.dae().n_crossings()];
+            model.dae().conditions(&mut inputs.ws, &at, &mut modes);
             inputs.modes = modes;
             let sys = DaeAdapter {
-                model: &model.dae,
+                model: model.dae(),
                 inputs,
             };
             let o = IdaOptions {
@@ -80,21 +82,21 @@ pub fn simulate(
                 max_step: opts.max_step,
                 max_num_steps: Some(opts.max_steps),
                 stop_time: Some(opts.t_end),
-                root_directions: Some(directions(model.dae.n_crossings())),
+                root_directions: Some(directions(model.dae().n_crossings())),
                 ..IdaOptions::default()
             };
             let mut ida = Ida::new(sys, opts.t_start, &y0, &yp0, &o).map_err(solver_err)?;
-            let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states).collect();
+            let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states()).collect();
             ida.set_differential(&diff).map_err(solver_err)?;
-            if !opts.algebraic_error_test && model.n_states < y0.len() {
+            if !opts.algebraic_error_test && model.n_states() < y0.len() {
                 ida.set_suppress_alg(true).map_err(solver_err)?;
             }
             ida.calc_ic(first_out).map_err(solver_err)?;
             run_loop(model, &mut ida, opts, &times, "ida").map_err(|e| e.into_sim_error(model))
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
-            let Some(ode) = &model.ode else {
-                return Err(SimError::NotAnOde(model.name.clone()));
+            let Some(ode) = model.ode() else {
+                return Err(SimError::NotAnOde(model.name().to_string()));
             };
             let mut inputs = Inputs {
                 p: p.to_vec(),
@@ -133,40 +135,43 @@ pub fn simulate(
 }
 
 fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
-    let bad = |m: String| Err(SimError::Options(m));
-    if p.len() != model.param_names.len() {
-        return bad(format!(
-            "{} parameter values for {} parameters",
-            p.len(),
-            model.param_names.len()
-        ));
+    let params = model.params();
+    if p.len() != params.len() {
+        return Err(OptionsError::ParameterCount {
+            given: p.len(),
+            expected: params.len(),
+        }
+        .into());
     }
-    if let Some(k) = p.iter().position(|v| !v.is_finite()) {
-        return bad(format!(
-            "parameter `{}` is not finite ({})",
-            model.param_names[k], p[k]
-        ));
+    if let Some((k, _, _)) = params.iter().find(|(k, _, _)| !p[k.index()].is_finite()) {
+        return Err(OptionsError::ParameterNotFinite {
+            name: params.name(k).to_string(),
+            value: p[k.index()],
+        }
+        .into());
     }
     if !(o.t_start.is_finite() && o.t_end.is_finite() && o.t_end > o.t_start) {
-        return bad(format!(
-            "the stop time ({}) must be after the start time ({})",
-            o.t_end, o.t_start
-        ));
+        return Err(OptionsError::TimeSpan {
+            t_start: o.t_start,
+            t_end: o.t_end,
+        }
+        .into());
     }
     if !(o.rtol > 0.0 && o.rtol.is_finite() && o.atol > 0.0 && o.atol.is_finite()) {
-        return bad(format!(
-            "tolerances must be positive (rtol {}, atol {})",
-            o.rtol, o.atol
-        ));
+        return Err(OptionsError::Tolerances {
+            rtol: o.rtol,
+            atol: o.atol,
+        }
+        .into());
     }
     match &o.output {
         OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
-            return bad(format!("output interval must be positive ({dt})"));
+            return Err(OptionsError::OutputInterval { dt: *dt }.into());
         }
         OutputTimes::Times(ts)
             if ts.windows(2).any(|w| w[1] < w[0]) || ts.iter().any(|t| !t.is_finite()) =>
         {
-            return bad("output times must be finite and ascending".into());
+            return Err(OptionsError::OutputTimes.into());
         }
         _ => {}
     }
@@ -178,21 +183,24 @@ fn absolute_tolerances(model: &CompiledModel, o: &SimOptions) -> Result<Atol, Si
     if o.atol_of.is_empty() {
         return Ok(Atol::Scalar(o.atol));
     }
-    let mut v = vec![o.atol; model.y_names.len()];
+    let mut v = vec![o.atol; model.slots().len()];
     for (name, tol) in &o.atol_of {
-        let Some(i) = model.y_names.iter().position(|n| n == name) else {
-            return Err(SimError::Options(format!(
-                "absolute tolerance given for `{name}`, which is not an integrator unknown of `{}` (unknowns: {})",
-                model.name,
-                model.y_names.join(", ")
-            )));
+        let Some(i) = model.slots().get(name) else {
+            return Err(OptionsError::UnknownAtol {
+                name: name.clone(),
+                model: model.name().to_string(),
+                unknowns: model.slots().as_slice().to_vec(),
+            }
+            .into());
         };
         if !(*tol > 0.0 && tol.is_finite()) {
-            return Err(SimError::Options(format!(
-                "absolute tolerance of `{name}` must be positive ({tol})"
-            )));
+            return Err(OptionsError::BadAtol {
+                name: name.clone(),
+                atol: *tol,
+            }
+            .into());
         }
-        v[i] = *tol;
+        v[i.index()] = *tol;
     }
     Ok(Atol::Vector(v))
 }
@@ -257,12 +265,12 @@ fn settle_initial_modes(
     first_out: f64,
     total: &mut Stats,
 ) -> Result<(), SolverError> {
-    let n_user = model.events.len();
+    let n_user = model.events().len();
     let n_cross = integ.inputs().modes.len();
     if n_cross == 0 {
         return Ok(());
     }
-    let mut yp = vec![0.0; model.y_names.len()];
+    let mut yp = vec![0.0; model.slots().len()];
     let mut g = vec![0.0; n_user + n_cross];
     integ.derivative(&mut yp);
     integ.roots(&yp, &mut g);
@@ -308,7 +316,7 @@ impl LoopError {
     fn into_sim_error(self, model: &CompiledModel) -> SimError {
         match self {
             LoopError::Solver(source) => SimError::Solver {
-                model: model.name.clone(),
+                model: model.name().to_string(),
                 source,
             },
             LoopError::Zeno {
@@ -317,7 +325,7 @@ impl LoopError {
                 count,
                 interval,
             } => SimError::Zeno {
-                model: model.name.clone(),
+                model: model.name().to_string(),
                 event,
                 t,
                 count,
@@ -380,11 +388,11 @@ fn run_loop(
     times: &[f64],
     solver: &'static str,
 ) -> Result<SimResult, LoopError> {
-    let n_y = model.y_names.len();
-    let n_user = model.events.len();
+    let n_y = model.slots().len();
+    let n_user = model.events().len();
     let mut rec = Recorder {
         n_vars: model.n_vars(),
-        outputs: vec![0.0; model.dae.n_outputs()],
+        outputs: vec![0.0; model.dae().n_outputs()],
         yp: vec![0.0; n_y],
         times: Vec::with_capacity(times.len() + 1),
         rows: Vec::with_capacity(times.len() + 1),
@@ -409,29 +417,29 @@ fn run_loop(
                 let mut stop = false;
                 // Re-initialisations use the values just before the event (all computed from
                 // the same pre-event outputs, so their order does not matter).
-                for (k, ev) in model.events.iter().enumerate() {
+                for (k, (_, name, ev)) in model.events().iter().enumerate() {
                     if which.get(k).copied().unwrap_or(0) == 0 {
                         continue;
                     }
                     events.push(EventRecord {
                         t,
-                        name: ev.name.clone(),
+                        name: name.to_string(),
                     });
                     if let Some((interval, count)) = zeno.fired(k, t) {
                         return Err(LoopError::Zeno {
-                            event: ev.name.clone(),
+                            event: name.to_string(),
                             t,
                             count,
                             interval,
                         });
                     }
                     for &(slot, out) in &ev.reinit {
-                        y[slot] = rec.outputs[out];
+                        y[slot.index()] = rec.outputs[out];
                         changed = true;
                     }
                     if ev.stop {
                         stop = true;
-                        stopped_by.get_or_insert_with(|| ev.name.clone());
+                        stopped_by.get_or_insert_with(|| name.to_string());
                     }
                 }
                 // A crossing root means its condition switched: flip the held branch.
@@ -465,7 +473,7 @@ fn run_loop(
     }
     add_stats(&mut total, &integ.stats());
     Ok(SimResult {
-        names: model.var_names.clone(),
+        names: model.vars().as_slice().to_vec(),
         times: rec.times,
         rows: rec.rows,
         events,
