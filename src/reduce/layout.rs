@@ -182,7 +182,8 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         .iter()
         .map(|v| flat.vars[v.index()].name.clone())
         .collect();
-    // `settable` stays true until the flat model carries Modelica's `final`.
+    // Hook for Modelica's `final`: once `FlatParam` carries it, `settable: !p.is_final` here is
+    // all it takes (`sim::ParamSet::set` already refuses a parameter that is not settable).
     let params: ParamTable = Table::new(
         flat.params
             .iter()
