@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use std::path::Path;
 
 use fairway::golf::calibrate::{
-    compare, load_shots, penalty, rms, weighted_sse, Calibration, ClubShot, FitSettings, K_DECAY,
+    compare, load_shots, rms, weighted_sse, Calibration, ClubShot, FitSettings, K_DECAY,
     K_DECAY_SMITS_SMITH, N_PARAMS, SMITS_SMITH_START,
 };
 use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
@@ -210,11 +210,11 @@ fn calibrated_model_is_the_most_faithful_and_the_default() {
 #[test]
 fn drag_band_penalty_is_zero_at_the_fit_and_quadratic_outside() {
     let cal = calibration();
-    assert_eq!(penalty(&cal.committed()), 0.0);
+    assert_eq!(cal.penalty(&cal.committed()), 0.0);
     // C_D = 0.45 + 0.2 S: 0.57 at S = 0.6 (both Re corners), 0.46 at S = 0.05 (inside):
     // 2 * 1e4 * 0.07^2 = 98.
     let v = [0.45, 0.2, 0.0, 0.5, 0.5, 0.0];
-    assert!((penalty(&v) - 98.0).abs() < 1e-9, "{}", penalty(&v));
+    assert!((cal.penalty(&v) - 98.0).abs() < 1e-9, "{}", cal.penalty(&v));
 }
 
 #[test]

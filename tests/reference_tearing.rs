@@ -51,6 +51,7 @@ fn a_nonlinear_loop_is_torn_to_one_unknown_and_obeys_kirchhoff() {
             type_name: "CubicResistor".into(),
             loc: Location::builtin("test"),
         }],
+        ..CompileOptions::default()
     };
     let (_, model) = compile_file_with(
         &Loader::new(),

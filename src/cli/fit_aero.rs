@@ -15,7 +15,7 @@ use fairway::golf::calibrate::{
 use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
 use serde_json::{json, Value};
 
-use super::{emit, outln, Failure};
+use super::{emit, outln, stop_reason, Failure};
 
 /// The data file shipped with the project, also built into the binary so the command works
 /// from any directory.
@@ -144,7 +144,7 @@ fn row_of(
     let comparisons = cal.compare(values)?;
     Ok(Row {
         name: name.to_string(),
-        objective: weighted_sse(&comparisons, settings.sigma_rel) + calibrate::penalty(values),
+        objective: weighted_sse(&comparisons, settings.sigma_rel) + cal.penalty(values),
         paper_carry_yd: paper_carry(cal.model(), &cal.overrides(values))?,
         comparisons,
     })
@@ -204,11 +204,11 @@ fn text_report(
             out,
             "  objective {:.4} (after the global pass {:.4}), {} evaluations, {:.1} s; stop: {} / {}",
             f.objective,
-            f.global_objective,
-            f.evaluations,
-            f.seconds,
-            f.status[0],
-            f.status[1]
+            f.search.global.value,
+            f.search.evaluations,
+            f.search.seconds,
+            stop_reason(f.search.global.stop),
+            stop_reason(f.search.local.stop)
         );
         outln!(out, "  full precision (for models/library/aero.toml):");
         for (i, p) in PARAMETERS.iter().enumerate() {
@@ -326,10 +326,10 @@ fn json_report(
         "fit": fit.map(|f| json!({
             "values": params(&f.values),
             "objective": f.objective,
-            "global_objective": f.global_objective,
-            "evaluations": f.evaluations,
-            "status": f.status,
-            "seconds": f.seconds,
+            "global_objective": f.search.global.value,
+            "evaluations": f.search.evaluations,
+            "status": [stop_reason(f.search.global.stop), stop_reason(f.search.local.stop)],
+            "seconds": f.search.seconds,
             "seed": settings.seed,
         })),
         "paper_carry_yd": PAPER_CARRY_YD,

@@ -13,7 +13,7 @@ use fairway::golf::swing_calibrate::{
 };
 use serde_json::{json, Value};
 
-use super::{emit, outln, Failure};
+use super::{emit, outln, stop_reason, Failure};
 
 /// Arguments of `fairway fit-swing`.
 #[derive(Debug, Args)]
@@ -128,12 +128,12 @@ fn text_report(
         outln!(
             out,
             "  objective {:.4} -> {:.4}, {} swings, {:.1} s; stop: {} / {}",
-            f.start_objective,
+            f.search.start_value,
             f.objective,
-            f.evaluations,
-            f.seconds,
-            f.status[0],
-            f.status[1]
+            f.search.evaluations,
+            f.search.seconds,
+            stop_reason(f.search.global.stop),
+            stop_reason(f.search.local.stop)
         );
         outln!(out, "  full precision (SI, for models/golf/golfer.toml):");
         for (p, v) in PARAMETERS.iter().zip(&f.values) {
@@ -287,10 +287,10 @@ fn json_report(
             "outcome": after,
             "residuals": Residuals::of(after, s),
             "objective": f.objective,
-            "start_objective": f.start_objective,
-            "evaluations": f.evaluations,
-            "status": f.status,
-            "seconds": f.seconds,
+            "start_objective": f.search.start_value,
+            "evaluations": f.search.evaluations,
+            "status": [stop_reason(f.search.global.stop), stop_reason(f.search.local.stop)],
+            "seconds": f.search.seconds,
         })),
     })
 }

@@ -14,6 +14,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use fairway::format::Loader;
+use fairway::optimize::StopReason;
 
 /// Exit code for a model, simulation or file error.
 const EXIT_FAILURE: u8 = 1;
@@ -88,34 +89,29 @@ pub fn emit(text: &str) -> Result<(), Failure> {
 }
 
 /// The model built into the binary, so `fairway simulate` works anywhere.
-pub const DEFAULT_MODEL: &str = "<built-in>/models/reference/rlc.toml";
+pub const DEFAULT_MODEL: &str = fairway::pipeline::RLC.path;
 
-/// A loader that knows the built-in models (the flight model and its libraries come from
-/// [`fairway::golf::flight::flight_loader`]).
+/// A loader that knows every built-in model ([`fairway::pipeline::BUILTIN_MODELS`]).
 pub fn loader() -> Loader {
-    fairway::golf::flight::flight_loader()
-        .embed(
-            DEFAULT_MODEL,
-            include_str!("../../models/reference/rlc.toml"),
-        )
-        .embed(
-            "<built-in>/models/library/electrical.toml",
-            include_str!("../../models/library/electrical.toml"),
-        )
-        // The golfer (`fairway simulate "<built-in>/models/golf/golfer.toml"`), as
-        // fairway::golf::swing::swing_loader has it.
-        .embed(
-            fairway::golf::swing::GOLFER_MODEL,
-            include_str!("../../models/golf/golfer.toml"),
-        )
-        .embed(
-            fairway::golf::swing::CLUB_RIGID,
-            include_str!("../../models/golf/club_rigid.toml"),
-        )
-        .embed(
-            "<built-in>/models/library/actuators.toml",
-            include_str!("../../models/library/actuators.toml"),
-        )
+    fairway::pipeline::builtin_loader()
+}
+
+/// How `fit-aero` and `fit-swing` name a pass's stop reason, in text and JSON: NLopt's names
+/// (`MaxEvalReached`, `XtolReached`, ...) as the commands have always printed them, and
+/// `skipped` for a pass with no budget.
+pub fn stop_reason(r: StopReason) -> &'static str {
+    match r {
+        StopReason::Skipped => "skipped",
+        StopReason::Success => "Success",
+        StopReason::StopValueReached => "StopValReached",
+        StopReason::FtolReached => "FtolReached",
+        StopReason::XtolReached => "XtolReached",
+        StopReason::MaxEvalsReached => "MaxEvalReached",
+        StopReason::MaxTimeReached => "MaxTimeReached",
+        StopReason::RoundoffLimited => "RoundoffLimited",
+        StopReason::ForcedStop => "ForcedStop",
+        StopReason::Failure => "Failure",
+    }
 }
 
 /// The model file to use: the one given, or the built-in default.

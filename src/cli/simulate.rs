@@ -219,6 +219,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     let opts = CompileOptions {
         root: a.root.clone(),
         redeclare: redeclarations(&a.redeclare)?,
+        ..CompileOptions::default()
     };
     let (file, model) = compile_file_with(&loader(), &path, &opts)?;
     for w in &model.report.warnings {

@@ -14,7 +14,8 @@
 //! residual counts as a multiple of its own uncertainty. `P` is a quadratic penalty that keeps
 //! `C_D` inside [0.1, 0.5] at the corners of the (S, Re) box the data's flights visit
 //! ([`S_RANGE`], [`RE_RANGE`]; `C_D` is linear in both, so its extremes over the box are at the
-//! corners); it is zero at any physically sensible point. `C_L ≥ 0` and `decay ≥ 0` follow from
+//! corners); it is zero at any physically sensible point. C_D there comes from the model file's
+//! own equation ([`DragBand`]), not from a copy in Rust. `C_L ≥ 0` and `decay ≥ 0` follow from
 //! the bounds (`cl1 ≥ 0`, `k_decay ≥ 0`).
 //!
 //! # The spin decay is held at Smits & Smith's law
@@ -26,9 +27,9 @@
 //! docs/components/aero.md.
 //!
 //! # Procedure
-//! [`Calibration::fit`]: a global pass with NLopt's CRS2-LM (controlled random search with local
-//! mutation) inside the bounds, seeded with a fixed seed so runs repeat, then a BOBYQA polish from
-//! the global point. The flight model is compiled once ([`Calibration::new`]) and every
+//! [`Calibration::fit`]: [`crate::optimize::fit`] with a global pass of NLopt's CRS2-LM
+//! (controlled random search with local mutation) inside the bounds, seeded with a fixed seed so
+//! runs repeat, then a BOBYQA polish from the global point. The flight model is compiled once ([`Calibration::new`]) and every
 //! evaluation only overrides the six parameters through [`FlightModel::fly_with`]. The result
 //! does not depend on the seed: seeds 1, 2, 3 with 4000 global evaluations each land on the same
 //! point to 5 digits (the objective to 1e-11 relative).
@@ -37,13 +38,14 @@
 //! [`FAILED_OBJECTIVE`] instead of an error: the optimiser only needs to learn that the point is
 //! bad, and a panic must never unwind through NLopt's C code.
 
+mod penalty;
 pub mod trackman;
 
-use std::time::Instant;
+use crate::optimize::{
+    self, Bound, Budget, GlobalAlgorithm, GlobalPass, LocalAlgorithm, LocalPass, OptimizeError,
+};
 
-use crate::optimize::{configure, run_pass};
-use nlopt::{Algorithm, Nlopt, Target};
-
+pub use self::penalty::DragBand;
 pub use self::trackman::{from_si, load_shots, parse_shots, ClubShot, DataError};
 use super::flight::{AeroModel, FlightError, FlightModel, FlightResult};
 use super::launch::{Air, Launch};
@@ -135,12 +137,8 @@ pub const RE_RANGE: [f64; 2] = [5.5e4, 2.3e5];
 /// The drag-coefficient band enforced by the penalty.
 pub const CD_BAND: [f64; 2] = [0.1, 0.5];
 
-/// Objective value of a point where some flight failed.
-pub const FAILED_OBJECTIVE: f64 = 1e9;
-
-/// Weight of the C_D band penalty per unit² of violation (a violation of 0.01 costs 1, as much
-/// as a one-sigma residual).
-const PENALTY_WEIGHT: f64 = 1e4;
+/// Objective value of a point where some flight failed (the optimizer's failure value).
+pub const FAILED_OBJECTIVE: f64 = optimize::FAILURE_VALUE;
 
 /// Measured or simulated outcome of one shot, in the data file's units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -229,6 +227,15 @@ pub enum CalibrateError {
         /// What is wrong.
         what: String,
     },
+    /// The C_D equation of `GolfBallCalibrated` could not be read for the penalty.
+    #[error("models/library/aero.toml, C_D of GolfBallCalibrated: {what}")]
+    DragEquation {
+        /// What is wrong.
+        what: String,
+    },
+    /// The optimizer could not run.
+    #[error(transparent)]
+    Optimize(OptimizeError),
 }
 
 /// Flies every shot with `model` (plus `overrides`) and compares with the data.
@@ -324,6 +331,29 @@ impl FitSettings {
     pub fn clamp(&self, x: &[f64; N_PARAMS]) -> [f64; N_PARAMS] {
         std::array::from_fn(|i| x[i].clamp(self.bounds[i].lower, self.bounds[i].upper))
     }
+
+    /// The optimizer's settings: CRS2-LM without a tolerance (it runs its budget), then BOBYQA
+    /// with initial steps of 5 % of each range, small enough to stay local to the global point.
+    pub fn optimizer(&self) -> optimize::Settings {
+        optimize::Settings {
+            global: GlobalPass {
+                algorithm: GlobalAlgorithm::Crs2Lm,
+                budget: Budget::evals(self.global_evals),
+                population: 0,
+            },
+            local: LocalPass {
+                algorithm: LocalAlgorithm::Bobyqa,
+                budget: Budget {
+                    max_evals: self.local_evals,
+                    xtol_rel: self.xtol_rel,
+                    ftol_rel: 0.0,
+                },
+                step_fraction: 0.05,
+            },
+            seed: self.seed,
+            failure_value: FAILED_OBJECTIVE,
+        }
+    }
 }
 
 impl Default for FitSettings {
@@ -351,14 +381,9 @@ pub struct Fit {
     pub values: [f64; N_PARAMS],
     /// The objective there (weighted SSE + penalty).
     pub objective: f64,
-    /// The objective after the global pass (equal to the start's if it was skipped).
-    pub global_objective: f64,
-    /// Objective evaluations in total.
-    pub evaluations: usize,
-    /// NLopt's stop reasons, global then local.
-    pub status: [String; 2],
-    /// Wall time, s.
-    pub seconds: f64,
+    /// The optimizer's report: the objective at the start and after each pass, each pass's
+    /// stop reason and evaluations, the total, the wall time.
+    pub search: optimize::Fit,
 }
 
 /// The compiled calibrated flight model and the data it is fitted to.
@@ -367,6 +392,7 @@ pub struct Calibration {
     model: FlightModel,
     shots: Vec<ClubShot>,
     slots: [usize; N_PARAMS],
+    drag: DragBand,
 }
 
 impl Calibration {
@@ -387,6 +413,7 @@ impl Calibration {
             model,
             shots,
             slots,
+            drag: DragBand::new()?,
         })
     }
 
@@ -420,7 +447,7 @@ impl Calibration {
     pub fn objective(&self, values: &[f64; N_PARAMS], sigma_rel: f64) -> f64 {
         match self.compare(values) {
             Ok(c) => {
-                let j = weighted_sse(&c, sigma_rel) + penalty(values);
+                let j = weighted_sse(&c, sigma_rel) + self.penalty(values);
                 if j.is_finite() {
                     j
                 } else {
@@ -431,6 +458,11 @@ impl Calibration {
         }
     }
 
+    /// The C_D band penalty at `values` (zero inside the band; see the module docs).
+    pub fn penalty(&self, values: &[f64; N_PARAMS]) -> f64 {
+        self.drag.penalty(values)
+    }
+
     /// Runs the fit from `start` (a global CRS2-LM pass, then a BOBYQA polish; see the module
     /// docs). `start` must be inside `settings.bounds` ([`FitSettings::clamp`] makes it so).
     pub fn fit(
@@ -438,106 +470,31 @@ impl Calibration {
         start: &[f64; N_PARAMS],
         settings: &FitSettings,
     ) -> Result<Fit, CalibrateError> {
-        check_bounds(start, &settings.bounds)?;
-        let began = Instant::now();
-        let evals = std::cell::Cell::new(0usize);
-        let f = |x: &[f64], _grad: Option<&mut [f64]>, _: &mut ()| {
-            evals.set(evals.get() + 1);
-            match <&[f64; N_PARAMS]>::try_from(x) {
-                Ok(v) => self.objective(v, settings.sigma_rel),
-                Err(_) => FAILED_OBJECTIVE,
-            }
+        let bounds = settings.bounds.map(|p| Bound::new(p.lower, p.upper));
+        let objective = |x: &[f64]| match <&[f64; N_PARAMS]>::try_from(x) {
+            Ok(v) => self.objective(v, settings.sigma_rel),
+            Err(_) => FAILED_OBJECTIVE,
         };
-        let lower = settings.bounds.map(|p| p.lower);
-        let upper = settings.bounds.map(|p| p.upper);
-        let mut x = *start;
-        let mut status = [String::from("skipped"), String::new()];
-        let mut global_objective = self.objective(start, settings.sigma_rel);
-        if settings.global_evals > 0 {
-            Nlopt::<fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64, ()>::srand_seed(Some(
-                settings.seed,
-            ));
-            let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
-            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0).map_err(nlopt_error)?;
-            let (s, j) = run_pass(&opt, &mut x);
-            status[0] = s;
-            global_objective = j;
-        }
-        let mut opt = Nlopt::new(Algorithm::Bobyqa, N_PARAMS, &f, Target::Minimize, ());
-        configure(
-            &mut opt,
-            &lower,
-            &upper,
-            settings.local_evals,
-            settings.xtol_rel,
-        )
-        .map_err(nlopt_error)?;
-        // Initial steps: 5 % of each range, small enough to stay local to the global point (a
-        // fixed parameter gets any positive step: NLopt rejects zero and ignores the dimension).
-        let step: Vec<f64> = settings
-            .bounds
-            .iter()
-            .map(|p| {
-                let range = p.upper - p.lower;
-                if range > 0.0 {
-                    0.05 * range
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        opt.set_initial_step(&step).map_err(nlopt_error)?;
-        let (s, objective) = run_pass(&opt, &mut x);
-        status[1] = s;
+        let search = optimize::fit(objective, start, &bounds, &settings.optimizer()).map_err(
+            |e| match e {
+                OptimizeError::StartOutsideBounds {
+                    index,
+                    value,
+                    lower,
+                    upper,
+                } => CalibrateError::BadParameters {
+                    what: format!(
+                        "{} = {value} is outside [{lower}, {upper}]",
+                        settings.bounds[index].name
+                    ),
+                },
+                e => CalibrateError::Optimize(e),
+            },
+        )?;
         Ok(Fit {
-            values: x,
-            objective,
-            global_objective,
-            evaluations: evals.get(),
-            status,
-            seconds: began.elapsed().as_secs_f64(),
+            values: std::array::from_fn(|i| search.x[i]),
+            objective: search.value,
+            search,
         })
     }
-}
-
-fn nlopt_error(e: nlopt::FailState) -> CalibrateError {
-    CalibrateError::BadParameters {
-        what: format!("NLopt refused a setting: {e:?}"),
-    }
-}
-
-/// Rejects a start outside the bounds (NLopt would fail with a bare "invalid args").
-fn check_bounds(x: &[f64; N_PARAMS], bounds: &[ParamSpec; N_PARAMS]) -> Result<(), CalibrateError> {
-    for (v, p) in x.iter().zip(bounds) {
-        if !(v.is_finite() && *v >= p.lower && *v <= p.upper) {
-            return Err(CalibrateError::BadParameters {
-                what: format!("{} = {v} is outside [{}, {}]", p.name, p.lower, p.upper),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// C_D of the calibrated form (models/library/aero.toml, `GolfBallCalibrated`; the same
-/// expression, kept here for the band penalty and the docs' tables).
-pub fn drag_coefficient(values: &[f64; N_PARAMS], s: f64, re: f64) -> f64 {
-    values[0] + values[1] * s + values[2] * (re - 1.5e5) / 1e5
-}
-
-/// C_L of the calibrated form.
-pub fn lift_coefficient(values: &[f64; N_PARAMS], s: f64) -> f64 {
-    values[3] * s.powf(values[4])
-}
-
-/// Quadratic penalty for C_D outside [`CD_BAND`] at the corners of the (S, Re) box.
-pub fn penalty(values: &[f64; N_PARAMS]) -> f64 {
-    let mut p = 0.0;
-    for s in S_RANGE {
-        for re in RE_RANGE {
-            let cd = drag_coefficient(values, s, re);
-            let v = (CD_BAND[0] - cd).max(0.0) + (cd - CD_BAND[1]).max(0.0);
-            p += PENALTY_WEIGHT * v * v;
-        }
-    }
-    p
 }

@@ -1,9 +1,9 @@
 //! Ball flight as a Rust function: launch state and air in, carry and landing out.
 //!
-//! [`FlightModel::new`] compiles `models/golf/flight.toml` (built into the binary) once, with the
-//! chosen aerodynamic model swapped in for the `ball` instance; every [`FlightModel::fly`] then
-//! only writes the launch and air into the parameter vector and integrates (CVODE Adams, stopped
-//! by the landing event). The model is immutable and `Send + Sync`, so one instance can serve
+//! [`FlightModel::new`] compiles `models/golf/flight.toml` (built into the binary, see
+//! [`crate::pipeline::BUILTIN_MODELS`]) once, with the chosen aerodynamic model swapped in for
+//! the `ball` instance; every [`FlightModel::fly`] then only writes the launch and air into the
+//! parameter vector and integrates (CVODE Adams, stopped by the landing event). The model is immutable and `Send + Sync`, so one instance can serve
 //! many threads.
 //!
 //! Carry is the point-to-point distance from launch to landing, as the paper defines it ("the
@@ -17,28 +17,13 @@ use thiserror::Error;
 
 pub use super::launch::{Air, Launch, LogProfile};
 use crate::flatten::Redeclare;
-use crate::format::Loader;
 use crate::model::{Location, Value};
-use crate::pipeline::{compile_file_with, CompileOptions};
+use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
 use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
 use crate::units::{quantity_in, Dimension};
 
-/// Path under which the flight model is built in.
-pub const FLIGHT_MODEL: &str = "<built-in>/models/golf/flight.toml";
-
-/// A loader that knows the flight model and the aero and atmosphere libraries it uses.
-pub fn flight_loader() -> Loader {
-    Loader::new()
-        .embed(FLIGHT_MODEL, include_str!("../../models/golf/flight.toml"))
-        .embed(
-            "<built-in>/models/library/aero.toml",
-            include_str!("../../models/library/aero.toml"),
-        )
-        .embed(
-            "<built-in>/models/library/atmosphere.toml",
-            include_str!("../../models/library/atmosphere.toml"),
-        )
-}
+/// Path under which the flight model is built in (`pipeline::FLIGHT`).
+pub const FLIGHT_MODEL: &str = crate::pipeline::FLIGHT.path;
 
 /// Which published (or fitted) coefficient set the ball uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -173,14 +158,14 @@ impl FlightModel {
     /// Compiles the built-in flight model with `aero` as the ball's coefficient model.
     pub fn new(aero: AeroModel) -> Result<Self, FlightError> {
         let opts = CompileOptions {
-            root: None,
             redeclare: vec![Redeclare {
                 path: "ball".into(),
                 type_name: aero.type_name().into(),
                 loc: Location::builtin("aero"),
             }],
+            ..CompileOptions::default()
         };
-        let (file, model) = compile_file_with(&flight_loader(), Path::new(FLIGHT_MODEL), &opts)?;
+        let (file, model) = compile_file_with(&builtin_loader(), Path::new(FLIGHT_MODEL), &opts)?;
         let sim = &file.simulation;
         let mut options = SimOptions {
             output: OutputTimes::Times(Vec::new()),

@@ -17,16 +17,15 @@ use thiserror::Error;
 pub use file::{Bounded, JointTiming, SwingFile, SwingFileError, SwingTimings, Switching};
 pub use metrics::{analyse, MetricsError, SwingMetrics, SwingSeries};
 
-use crate::flatten::{flatten_with, Redeclare};
-use crate::format::Loader;
+use crate::flatten::Redeclare;
 use crate::model::Location;
-use crate::reduce::{reduce, ReduceOptions};
+use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
 use crate::sim::{simulate, CompiledModel, OutputTimes, SimError, SimOptions, SimResult};
 
-/// Path under which the golfer model is built in.
-pub const GOLFER_MODEL: &str = "<built-in>/models/golf/golfer.toml";
-/// Path under which the rigid club is built in.
-pub const CLUB_RIGID: &str = "<built-in>/models/golf/club_rigid.toml";
+/// Path under which the golfer model is built in (`pipeline::GOLFER`).
+pub const GOLFER_MODEL: &str = crate::pipeline::GOLFER.path;
+/// Path under which the rigid club is built in (`pipeline::CLUB_RIGID`).
+pub const CLUB_RIGID: &str = crate::pipeline::CLUB_RIGID.path;
 /// The built-in swing file: McNally & McPhee (2018), Table 1.
 pub const TABLE1: &str = include_str!("../../models/golf/swings/table1.toml");
 /// Name of [`TABLE1`] in error messages.
@@ -38,20 +37,6 @@ pub const TABLE1_PATH: &str = "<built-in>/models/golf/swings/table1.toml";
 const RTOL: f64 = 1e-8;
 /// See [`RTOL`].
 const ATOL: f64 = 1e-10;
-
-/// A loader that knows the golfer, the rigid club and the actuator library they use.
-pub fn swing_loader() -> Loader {
-    Loader::new()
-        .embed(GOLFER_MODEL, include_str!("../../models/golf/golfer.toml"))
-        .embed(
-            CLUB_RIGID,
-            include_str!("../../models/golf/club_rigid.toml"),
-        )
-        .embed(
-            "<built-in>/models/library/actuators.toml",
-            include_str!("../../models/library/actuators.toml"),
-        )
-}
 
 /// Why a swing could not be simulated.
 #[derive(Debug, Error)]
@@ -173,46 +158,26 @@ impl SwingModel {
     /// its club component as its `model` (or as its only component); it replaces the golfer's
     /// `club` instance and must have the club interface of models/golf/club_rigid.toml.
     pub fn new(golfer: Option<&Path>, club: Option<&Path>) -> Result<Self, SwingError> {
-        let loader = swing_loader();
+        let loader = builtin_loader();
         let golfer_path = golfer.unwrap_or(Path::new(GOLFER_MODEL));
-        let file = loader
-            .load(golfer_path)
-            .map_err(crate::pipeline::Error::from)?;
-        let mut library = file.library.clone();
-        let mut redeclare = Vec::new();
+        let mut opts = CompileOptions::default();
         if let Some(path) = club {
+            // The club file is read here only for its root type; the pipeline adds its
+            // definitions after the golfer file's, so they win over same-named ones.
             let club_file = loader.load(path).map_err(crate::pipeline::Error::from)?;
             let root = club_file.root.as_ref().ok_or_else(|| SwingError::Club {
                 path: path.to_path_buf(),
                 what: "no `model` key and not exactly one component: which type is the club?"
                     .into(),
             })?;
-            // The club file's definitions win over same-named ones the golfer file loaded.
-            library.connectors.extend(club_file.library.connectors);
-            library.components.extend(club_file.library.components);
-            redeclare.push(Redeclare {
+            opts.extra_files.push(path.to_path_buf());
+            opts.redeclare.push(Redeclare {
                 path: "club".into(),
                 type_name: root.value.clone(),
                 loc: Location::builtin("--club"),
             });
         }
-        crate::library::add_builtins(&mut library);
-        let root = match &file.root {
-            Some(r) => r.clone(),
-            None => {
-                return Err(SwingError::Missing {
-                    kind: "model",
-                    name: "the golfer file's `model` key".into(),
-                })
-            }
-        };
-        let flat = flatten_with(&library, &root.value, &root.loc, &redeclare)
-            .map_err(crate::pipeline::Error::from)?;
-        let opts = ReduceOptions {
-            solve_explicit: file.simulation.solve_explicit.unwrap_or(true),
-        };
-        let reduced = reduce(flat, opts).map_err(crate::pipeline::Error::from)?;
-        let model = CompiledModel::compile(reduced).map_err(crate::pipeline::Error::from)?;
+        let (_, model) = compile_file_with(&loader, golfer_path, &opts)?;
         let k = model
             .param_index("tau_deact")
             .ok_or_else(|| SwingError::Missing {

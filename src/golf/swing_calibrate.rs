@@ -27,16 +27,17 @@
 //! lowest point also means the head never goes below the ground in the downswing.
 //!
 //! # Procedure
-//! [`SwingCalibration::fit`]: optionally a short global CRS2-LM pass (fixed seed), then a BOBYQA
-//! polish, both inside the bounds. The golfer is compiled once; every evaluation is one swing
+//! [`SwingCalibration::fit`]: [`crate::optimize::fit`] with optionally a short global CRS2-LM
+//! pass (fixed seed), then a BOBYQA polish, both inside the bounds; each pass's point is kept
+//! only if it is better than the one before. The golfer is compiled once; every evaluation is one swing
 //! with the [P] values set through parameter overrides (dependent parameters, e.g. the address
 //! wrist angle from `z_face_address`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
 
-use std::time::Instant;
-
-use crate::optimize::{configure, run_pass};
-use nlopt::{Algorithm, Nlopt, Target};
 use serde::Serialize;
+
+use crate::optimize::{
+    self, Bound, Budget, GlobalAlgorithm, GlobalPass, LocalAlgorithm, LocalPass, OptimizeError,
+};
 
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 
@@ -56,8 +57,9 @@ pub const PAPER_ATTACK_ANGLE_DEG: f64 = 11.9;
 pub const T_END: f64 = 1.1;
 /// Output spacing, s (the metrics refine extremes between samples).
 pub const DT: f64 = 1e-3;
-/// Objective value of a point whose swing failed or has no impact.
-pub const FAILED_OBJECTIVE: f64 = 1e9;
+/// Objective value of a point whose swing failed or has no impact (the optimizer's failure
+/// value).
+pub const FAILED_OBJECTIVE: f64 = optimize::FAILURE_VALUE;
 
 /// Physiological joint ranges, degrees, in the joint angles of docs/golf-model.md section 1
 /// (the ranges of its section 7 and of tests/golfer.rs, with their sources there): the fit
@@ -297,12 +299,15 @@ pub enum SwingCalibrateError {
         /// The name.
         name: &'static str,
     },
-    /// A start outside the bounds, or NLopt refusing a setting.
+    /// A start outside the bounds.
     #[error("bad fit input: {what}")]
     BadInput {
         /// What is wrong.
         what: String,
     },
+    /// The optimizer could not run.
+    #[error(transparent)]
+    Optimize(OptimizeError),
 }
 
 /// Settings of [`SwingCalibration::fit`]; the defaults are `fairway fit-swing`'s.
@@ -320,6 +325,30 @@ pub struct FitSettings {
     pub step_fraction: f64,
     /// Seed of the global pass.
     pub seed: u64,
+}
+
+impl FitSettings {
+    /// The optimizer's settings: CRS2-LM without a tolerance (it runs its budget), then BOBYQA.
+    pub fn optimizer(&self) -> optimize::Settings {
+        optimize::Settings {
+            global: GlobalPass {
+                algorithm: GlobalAlgorithm::Crs2Lm,
+                budget: Budget::evals(self.global_evals),
+                population: 0,
+            },
+            local: LocalPass {
+                algorithm: LocalAlgorithm::Bobyqa,
+                budget: Budget {
+                    max_evals: self.local_evals,
+                    xtol_rel: self.xtol_rel,
+                    ftol_rel: 0.0,
+                },
+                step_fraction: self.step_fraction,
+            },
+            seed: self.seed,
+            failure_value: FAILED_OBJECTIVE,
+        }
+    }
 }
 
 impl Default for FitSettings {
@@ -342,14 +371,9 @@ pub struct Fit {
     pub values: [f64; N_PARAMS],
     /// The objective there.
     pub objective: f64,
-    /// The objective at the start.
-    pub start_objective: f64,
-    /// Swings simulated.
-    pub evaluations: usize,
-    /// NLopt's stop reasons (global, local).
-    pub status: [String; 2],
-    /// Wall time, s.
-    pub seconds: f64,
+    /// The optimizer's report: the objective at the start and after each pass, each pass's
+    /// stop reason and evaluations (swings simulated), the total, the wall time.
+    pub search: optimize::Fit,
 }
 
 /// The compiled golfer, the swing whose timings stay fixed, and the fitted parameters' slots.
@@ -507,62 +531,31 @@ impl SwingCalibration {
         start: &[f64; N_PARAMS],
         settings: &FitSettings,
     ) -> Result<Fit, SwingCalibrateError> {
-        check_bounds(start)?;
-        let began = Instant::now();
-        let evals = std::cell::Cell::new(0usize);
-        let f = |x: &[f64], _grad: Option<&mut [f64]>, _: &mut ()| {
-            evals.set(evals.get() + 1);
-            match <&[f64; N_PARAMS]>::try_from(x) {
-                Ok(v) => self.objective(v, &settings.sigmas),
-                Err(_) => FAILED_OBJECTIVE,
-            }
+        let bounds = PARAMETERS.map(|p| Bound::new(p.lower, p.upper));
+        let objective = |x: &[f64]| match <&[f64; N_PARAMS]>::try_from(x) {
+            Ok(v) => self.objective(v, &settings.sigmas),
+            Err(_) => FAILED_OBJECTIVE,
         };
-        let lower = PARAMETERS.map(|p| p.lower);
-        let upper = PARAMETERS.map(|p| p.upper);
-        let start_objective = self.objective(start, &settings.sigmas);
-        let mut x = *start;
-        let mut best = start_objective;
-        let mut status = [String::from("skipped"), String::new()];
-        if settings.global_evals > 0 {
-            Nlopt::<fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64, ()>::srand_seed(Some(
-                settings.seed,
-            ));
-            let mut opt = Nlopt::new(Algorithm::Crs2Lm, N_PARAMS, &f, Target::Minimize, ());
-            configure(&mut opt, &lower, &upper, settings.global_evals, 0.0).map_err(nlopt_error)?;
-            let mut g = x;
-            let (s, j) = run_pass(&opt, &mut g);
-            status[0] = s;
-            // CRS2 may end worse than the start it was given; keep the better point.
-            if j < best {
-                x = g;
-                best = j;
-            }
-        }
-        let mut opt = Nlopt::new(Algorithm::Bobyqa, N_PARAMS, &f, Target::Minimize, ());
-        configure(
-            &mut opt,
-            &lower,
-            &upper,
-            settings.local_evals,
-            settings.xtol_rel,
-        )
-        .map_err(nlopt_error)?;
-        let step = PARAMETERS.map(|p| settings.step_fraction * (p.upper - p.lower));
-        opt.set_initial_step(&step).map_err(nlopt_error)?;
-        let mut l = x;
-        let (s, j) = run_pass(&opt, &mut l);
-        status[1] = s;
-        if j <= best {
-            x = l;
-            best = j;
-        }
+        let search = optimize::fit(objective, start, &bounds, &settings.optimizer()).map_err(
+            |e| match e {
+                OptimizeError::StartOutsideBounds {
+                    index,
+                    value,
+                    lower,
+                    upper,
+                } => SwingCalibrateError::BadInput {
+                    what: format!(
+                        "{} = {value} is outside [{lower}, {upper}]",
+                        PARAMETERS[index].name
+                    ),
+                },
+                e => SwingCalibrateError::Optimize(e),
+            },
+        )?;
         Ok(Fit {
-            values: x,
-            objective: best,
-            start_objective,
-            evaluations: evals.get(),
-            status,
-            seconds: began.elapsed().as_secs_f64(),
+            values: std::array::from_fn(|i| search.x[i]),
+            objective: search.value,
+            search,
         })
     }
 }
@@ -570,21 +563,4 @@ impl SwingCalibration {
 /// `x` moved into the bounds of [`PARAMETERS`].
 pub fn clamp(x: &[f64; N_PARAMS]) -> [f64; N_PARAMS] {
     std::array::from_fn(|i| x[i].clamp(PARAMETERS[i].lower, PARAMETERS[i].upper))
-}
-
-fn check_bounds(x: &[f64; N_PARAMS]) -> Result<(), SwingCalibrateError> {
-    for (v, p) in x.iter().zip(PARAMETERS) {
-        if !(v.is_finite() && *v >= p.lower && *v <= p.upper) {
-            return Err(SwingCalibrateError::BadInput {
-                what: format!("{} = {v} is outside [{}, {}]", p.name, p.lower, p.upper),
-            });
-        }
-    }
-    Ok(())
-}
-
-fn nlopt_error(e: nlopt::FailState) -> SwingCalibrateError {
-    SwingCalibrateError::BadInput {
-        what: format!("NLopt refused a setting: {e:?}"),
-    }
 }
