@@ -1,9 +1,9 @@
 //! RAII owners of the SUNDIALS objects every integrator needs: the context, serial vectors, the
 //! dense matrix with its linear solver, and the boxed user data handed to C.
 //!
-//! Each owner frees its object in `Drop`. The integrator structs declare them in the order they must
-//! be freed (integrator memory, linear solver, matrix, vectors, user data, context last), since Rust
-//! drops fields in declaration order.
+//! Each owner frees its object in `Drop`. `Solver` (in `integrator`) declares them in the order
+//! they must be freed (integrator memory, user data, linear solver, matrix, vectors, context last),
+//! since Rust drops fields in declaration order.
 
 use std::os::raw::c_void;
 use std::ptr::{self, NonNull};
@@ -46,8 +46,9 @@ impl Drop for Context {
 }
 
 /// An owned serial `N_Vector` of length `len >= 1` with its own data.
+/// (`pub` only because the sealed `family::sealed::Api` names it; the module is private.)
 #[derive(Debug)]
-pub(crate) struct NVec {
+pub struct NVec {
     raw: sys::N_Vector,
     len: usize,
 }

@@ -13,8 +13,9 @@ use crate::callback::{CallbackFailure, FailureKind};
 use crate::error::{Callback, CallbackError, SolverError};
 
 /// Failure categories common to IDA and CVODE.
+/// (`pub` only because the sealed `family::sealed::Api` names it; the module is private.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Kind {
+pub enum Kind {
     TooMuchWork,
     TooMuchAccuracy,
     ErrorTest,

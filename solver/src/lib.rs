@@ -33,7 +33,11 @@
 //!
 //! Module map: `system` (the traits), `dense` (Jacobian view), `options`, `outcome`, `stats`,
 //! `error`; internals `context` (RAII owners), `callback` (trampoline plumbing), `flags` (return
-//! codes to errors), `validate`; the integrators `ida` and `cvode`.
+//! codes to errors), `validate`; the integrator: `integrator` ([`Solver`], everything IDA and
+//! CVODE do alike), `family` ([`Family`]: the table of same-signature SUNDIALS functions each
+//! family provides, and the entry points that differ), and the two families `ida` ([`Ida`] =
+//! `Solver<IdaFamily<S>>`, with `y'`, `calc_ic` and the differential marks) and `cvode`
+//! ([`Cvode`] = `Solver<CvodeFamily<S>>`).
 #![warn(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
@@ -43,18 +47,22 @@ mod context;
 mod cvode;
 mod dense;
 mod error;
+mod family;
 mod flags;
 mod ida;
+mod integrator;
 mod options;
 mod outcome;
 mod stats;
 mod system;
 mod validate;
 
-pub use cvode::Cvode;
+pub use cvode::{Cvode, CvodeFamily};
 pub use dense::DenseMatMut;
 pub use error::{Callback, CallbackError, SolverError};
-pub use ida::Ida;
+pub use family::Family;
+pub use ida::{Ida, IdaFamily};
+pub use integrator::Solver;
 pub use options::{Atol, CvodeOptions, IdaOptions, LinearSolver, Method, Tolerances};
 pub use outcome::{Mode, StepOutcome};
 pub use stats::Stats;

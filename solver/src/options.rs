@@ -148,8 +148,10 @@ pub struct CvodeOptions {
     pub linear_solver: LinearSolver,
 }
 
-/// The fields [`IdaOptions`] and [`CvodeOptions`] share, borrowed for validation.
-pub(crate) struct CommonOptions<'a> {
+/// The fields [`IdaOptions`] and [`CvodeOptions`] share, borrowed for validation and for their
+/// application, which `Solver` does once for both families.
+/// (`pub` only because the sealed `family::sealed::Api` names it; the module is private.)
+pub struct CommonOptions<'a> {
     pub tol: &'a Tolerances,
     pub max_step: Option<f64>,
     pub max_num_steps: Option<i64>,
@@ -158,6 +160,7 @@ pub(crate) struct CommonOptions<'a> {
     pub init_step: Option<f64>,
     pub stop_time: Option<f64>,
     pub root_directions: Option<&'a [i32]>,
+    pub linear_solver: LinearSolver,
 }
 
 impl CommonOptions<'_> {
@@ -229,6 +232,7 @@ mod tests {
             init_step: None,
             stop_time: None,
             root_directions: None,
+            linear_solver: LinearSolver::Dense,
         }
     }
 

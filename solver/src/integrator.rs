@@ -1,0 +1,502 @@
+//! [`Solver`]: the safe owner of one SUNDIALS integrator of either [`Family`], and everything IDA
+//! and CVODE do alike (option application, the solve call, dense output, statistics, error mapping).
+//!
+//! Lifecycle: the family's `new` (`Ida::new`, `Cvode::new`) validates its inputs and calls
+//! [`Solver::create`] (context, vectors, linear solver, user data, integrator memory, then
+//! `configure`: error handler, init, tolerances, linear solver, Jacobian, options, roots) →
+//! repeated [`Solver::solve`] (with the family's `reinit` after discontinuities) → `Drop` frees
+//! everything, in the order of the fields.
+
+use std::fmt;
+use std::marker::PhantomData;
+use std::os::raw::{c_int, c_long};
+use std::ptr::NonNull;
+
+use crate::callback::UserData;
+use crate::context::{alloc_error, Context, DenseSolver, NVec, NVecView, UserBox};
+use crate::error::SolverError;
+use crate::family::{Family, Mem, Setter};
+use crate::flags::{to_error, FailContext, Kind};
+use crate::options::{Atol, LinearSolver};
+use crate::outcome::{Mode, StepOutcome};
+use crate::stats::{count, Stats};
+use crate::validate::{check_finite, check_len, solution_check, validate_max_step, validate_time};
+
+/// `IDA_SUCCESS` and `CV_SUCCESS`.
+const SUCCESS: c_int = 0;
+const _: () = assert!(sundials_sys::IDA_SUCCESS == SUCCESS && sundials_sys::CV_SUCCESS == SUCCESS);
+
+/// Integrator memory of family `F`, freed with `IDAFree` / `CVodeFree`.
+struct IntegratorMem<F: Family>(NonNull<std::os::raw::c_void>, PhantomData<F>);
+
+impl<F: Family> Drop for IntegratorMem<F> {
+    fn drop(&mut self) {
+        let mut p = self.0.as_ptr();
+        // SAFETY: created by the family's create, freed exactly once; the linear solver, vectors,
+        // user data and context it references are dropped after it (field order of `Solver`).
+        unsafe { (F::FFI.free)(&mut p) }
+    }
+}
+
+/// Sizes the family's `new` reads from the user's system before handing it over.
+pub(crate) struct Shape {
+    /// Number of unknowns.
+    pub n: usize,
+    /// Number of root functions.
+    pub nroots: usize,
+    /// Whether the system provides its Jacobian.
+    pub has_jacobian: bool,
+}
+
+/// A SUNDIALS integrator of family `F` driving system `F::System`: [`Ida`](crate::Ida) or
+/// [`Cvode`](crate::Cvode).
+///
+/// Holds the system in a stable heap slot that SUNDIALS' callbacks reach through `user_data`.
+pub struct Solver<F: Family> {
+    // Drop order matters: the integrator memory first (it references everything below), then the
+    // user data its callbacks reach, the linear solver and matrix, the vectors (`extra` holds
+    // IDA's y'), and the context last (every other object was created from it).
+    mem: IntegratorMem<F>,
+    ud: UserBox<UserData<F::System>>,
+    linsys: DenseSolver,
+    view: NVecView,
+    y: NVec,
+    extra: F::Extra,
+    ctx: Context,
+    /// Reused buffer for the root information (length `num_roots`).
+    root_info: Vec<c_int>,
+    /// Time of the current solution in `y` (and `extra`).
+    t: f64,
+}
+
+// SAFETY: all SUNDIALS objects are owned exclusively by this value and SUNDIALS keeps no
+// thread-local state for them, so moving the whole integrator to another thread is sound when the
+// system itself may move. `Solver` is not `Sync` (raw pointers), which `dky(&self)` relies on.
+unsafe impl<F: Family> Send for Solver<F> where F::System: Send {}
+
+impl<F: Family> fmt::Debug for Solver<F> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct(F::NAME)
+            .field("n", &self.n())
+            .field("t", &self.t)
+            .field("extra", &self.extra)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Setter arguments passed by value (a pointer argument needs its own safety argument).
+trait ByValue {}
+impl ByValue for f64 {}
+impl ByValue for c_int {}
+impl ByValue for c_long {}
+
+impl<F: Family> Solver<F> {
+    /// Validates the options, builds every SUNDIALS object and configures the integrator. The
+    /// family's `new` has validated `y0` (and its other initial data) with [`validate_inputs`].
+    pub(crate) fn create(
+        system: F::System,
+        shape: Shape,
+        t0: f64,
+        y0: &[f64],
+        opts: &F::Options,
+        extra: impl FnOnce(&Context) -> Result<F::Extra, SolverError>,
+    ) -> Result<Self, SolverError> {
+        let Shape {
+            n,
+            nroots,
+            has_jacobian,
+        } = shape;
+        let common = F::common(opts);
+        common.validate(n, nroots)?;
+        // Locals are created in the reverse of their drop order so that an early return frees
+        // them correctly too.
+        let ctx = Context::new()?;
+        let y = NVec::from_slice(&ctx, y0)?;
+        let extra = extra(&ctx)?;
+        let view = NVecView::new(&ctx, n)?;
+        // The one place the linear solver is chosen, for both families.
+        let linsys = match common.linear_solver {
+            LinearSolver::Dense => DenseSolver::new(&ctx, &y)?,
+        };
+        let ud = UserBox::new(UserData::new(system, n, nroots));
+        // SAFETY: `ctx` is live; creation returns null on allocation failure.
+        let mem = NonNull::new(unsafe { F::create(ctx.raw(), opts) })
+            .map(|p| IntegratorMem(p, PhantomData))
+            .ok_or_else(|| alloc_error(F::CREATE, F::MEM_FAIL))?;
+        let mut solver = Solver {
+            mem,
+            ud,
+            linsys,
+            view,
+            y,
+            extra,
+            ctx,
+            root_info: vec![0; nroots],
+            t: t0,
+        };
+        solver.configure(t0, opts, has_jacobian, nroots)?;
+        Ok(solver)
+    }
+
+    fn configure(
+        &mut self,
+        t0: f64,
+        opts: &F::Options,
+        has_jacobian: bool,
+        nroots: usize,
+    ) -> Result<(), SolverError> {
+        let opts = F::common(opts);
+        let (mem, ud, ffi) = (self.mem(), self.ud.as_c_ptr(), F::FFI);
+        // Invariants for every FFI call in `configure`: `mem` is a live integrator memory of
+        // family `F`; `ud` points to the UserData<F::System> our callbacks expect and lives as
+        // long as `mem`; vectors and the linear solver are live.
+        let handler: sundials_sys::IDAErrHandlerFn =
+            Some(crate::callback::err_handler::<F::System>);
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+        let code = unsafe { (ffi.set_err_handler.f)(mem, handler, ud) };
+        self.check(ffi.set_err_handler.name, code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+        let code = unsafe { F::init(mem, t0, &self.y, &self.extra) };
+        self.check(F::INIT, code)?;
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+        let code = unsafe { (ffi.set_user_data.f)(mem, ud) };
+        self.check(ffi.set_user_data.name, code)?;
+        match &opts.tol.atol {
+            Atol::Scalar(a) => {
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+                let code = unsafe { (ffi.ss_tolerances.f)(mem, opts.tol.rtol, *a) };
+                self.check(ffi.ss_tolerances.name, code)?;
+            }
+            Atol::Vector(v) => {
+                // The SV setter copies the vector, so a temporary is enough.
+                let atol = NVec::from_slice(&self.ctx, v)?;
+                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+                let code = unsafe { (ffi.sv_tolerances.f)(mem, opts.tol.rtol, atol.raw()) };
+                self.check(ffi.sv_tolerances.name, code)?;
+            }
+        }
+        let (ls, mat) = (self.linsys.linear_solver(), self.linsys.matrix());
+        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+        let code = unsafe { (ffi.set_linear_solver.f)(mem, ls, mat) };
+        self.check(ffi.set_linear_solver.name, code)?;
+        if has_jacobian {
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+            let code = unsafe { F::set_jac_fn(mem) };
+            self.check(F::SET_JAC_FN, code)?;
+        }
+        if let Some(h) = opts.max_step {
+            self.set_max_step(h)?;
+        }
+        if let Some(m) = opts.max_num_steps {
+            self.set(ffi.set_max_num_steps, m as c_long)?;
+        }
+        if let Some(q) = opts.max_order {
+            self.set(ffi.set_max_ord, q)?;
+        }
+        if let Some(h) = opts.init_step {
+            self.set(ffi.set_init_step, h)?;
+        }
+        if let Some(ts) = opts.stop_time {
+            self.set_stop_time(ts)?;
+        }
+        if nroots > 0 {
+            let m = c_int::try_from(nroots)
+                .map_err(|_| SolverError::bad_input(format!("{nroots} root functions")))?;
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+            let code = unsafe { F::root_init(mem, m) };
+            self.check(F::ROOT_INIT, code)?;
+            if let Some(dirs) = opts.root_directions {
+                // The setter copies the array; the mutable pointer is an API artefact.
+                let mut dirs: Vec<c_int> = dirs.to_vec();
+                let set = ffi.set_root_direction;
+                // SAFETY: live memory and user data, see the invariants at the top of
+                // `configure`; `dirs` holds the nroots entries it reads.
+                let code = unsafe { (set.f)(mem, dirs.as_mut_ptr()) };
+                self.check(set.name, code)?;
+            }
+            // Roots that are zero at t0 are handled by SUNDIALS; its warning about them is noise.
+            let quiet = ffi.set_no_inactive_root_warn;
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+            let code = unsafe { (quiet.f)(mem) };
+            self.check(quiet.name, code)?;
+        }
+        Ok(())
+    }
+
+    /// Integrates towards `tout`: in [`Mode::Normal`] until `tout` (interpolated), in
+    /// [`Mode::OneStep`] for one internal step. Stops early at a root or the stop time.
+    pub fn solve(&mut self, tout: f64, mode: Mode) -> Result<StepOutcome, SolverError> {
+        validate_time("tout", tout)?;
+        self.ud.get_mut().diag.reset();
+        let mut tret = self.t;
+        let one_step = mode == Mode::OneStep;
+        // SAFETY: live memory; `y` and `extra` are our own length-n vectors that receive the
+        // solution; callbacks reach the UserData, to which no Rust reference is live during the
+        // call.
+        let code = unsafe { F::solve(self.mem(), tout, &mut tret, &self.y, &self.extra, one_step) };
+        self.t = tret;
+        if code < 0 {
+            return Err(self.error(F::SOLVE, code, tret));
+        }
+        solution_check(tret, self.steps(), self.y.as_slice(), F::yp(&self.extra))?;
+        if code == SUCCESS {
+            Ok(StepOutcome::Reached { t: tret })
+        } else if code == F::TSTOP_RETURN {
+            self.clear_stop_time()?;
+            Ok(StepOutcome::StopTime { t: tret })
+        } else if code == F::ROOT_RETURN {
+            let get = F::FFI.get_root_info;
+            // SAFETY: `root_info` has num_roots entries, as the root-info getter writes.
+            let code = unsafe { (get.f)(self.mem(), self.root_info.as_mut_ptr()) };
+            self.check(get.name, code)?;
+            Ok(StepOutcome::Root {
+                t: tret,
+                which: self.root_info.clone(),
+            })
+        } else {
+            Err(self.error(F::SOLVE, code, tret))
+        }
+    }
+
+    /// Writes the `k`-th derivative of the interpolating polynomial at `t` into `out` (length
+    /// `n`). `t` must lie within the last internal step and `0 <= k <=` the current order.
+    pub fn dky(&self, t: f64, k: i32, out: &mut [f64]) -> Result<(), SolverError> {
+        validate_time("dky t", t)?;
+        check_len("dky output", out.len(), self.n())?;
+        if k < 0 {
+            return Err(SolverError::bad_input(format!(
+                "dky derivative order k = {k} < 0"
+            )));
+        }
+        // IDAGetDky checks only the lower end and would silently extrapolate past tn; CVODE
+        // rejects both ends. We reject both for both, before the call, with the same round-off
+        // allowance SUNDIALS uses.
+        let s = self.stats();
+        let fuzz = 100.0 * f64::EPSILON * (s.current_time.abs() + s.last_step.abs());
+        if (t - s.current_time) * s.last_step.signum() > fuzz {
+            return Err(SolverError::bad_input(format!(
+                "dky(t = {t}) is past the integrator's current time {}; only interpolation \
+                 within the last step is allowed",
+                s.current_time
+            )));
+        }
+        let get = F::FFI.get_dky;
+        // SAFETY: live memory; the view points at `out` (length n) only during the call.
+        let code = self
+            .view
+            .with_buffer(out, |v| unsafe { (get.f)(self.mem(), t, k, v) });
+        if code == SUCCESS {
+            Ok(())
+        } else if code == F::BAD_T || code == F::BAD_K {
+            Err(SolverError::bad_input(format!(
+                "dky(t = {t}, k = {k}) outside the last step (current time {}, order {}): {}",
+                s.current_time,
+                s.last_order,
+                self.ud.get().diag.message
+            )))
+        } else {
+            Err(self.error(get.name, code, t))
+        }
+    }
+
+    /// Sets a time the integrator will not step past; `solve` then returns
+    /// [`StepOutcome::StopTime`] there, after which the stop time is cleared.
+    pub fn set_stop_time(&mut self, t: f64) -> Result<(), SolverError> {
+        validate_time("stop time", t)?;
+        self.set(F::FFI.set_stop_time, t)
+    }
+
+    /// Sets the largest step size (`> 0`, units of `t`).
+    pub fn set_max_step(&mut self, h: f64) -> Result<(), SolverError> {
+        validate_max_step(h)?;
+        self.set(F::FFI.set_max_step, h)
+    }
+
+    /// Time of the current solution.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// The current solution `y(t)` (length `n`).
+    pub fn y(&self) -> &[f64] {
+        self.y.as_slice()
+    }
+
+    /// Work counters since the last (re)initialisation.
+    pub fn stats(&self) -> Stats {
+        let (mem, ffi) = (self.mem(), F::FFI);
+        let mut c = [0 as c_long; 9];
+        let (mut order, mut hlast, mut tcur) = (0, 0.0, 0.0);
+        // SAFETY: live memory; every getter writes one value into the given location. Getters only
+        // fail on a null memory, which cannot happen here, so their codes are ignored.
+        unsafe {
+            for (get, v) in ffi.counters.iter().zip(&mut c) {
+                get(mem, v);
+            }
+            (ffi.get_last_order)(mem, &mut order);
+            (ffi.get_last_step)(mem, &mut hlast);
+            (ffi.get_current_time)(mem, &mut tcur);
+        }
+        Stats {
+            steps: count(c[0]),
+            residual_evals: count(c[1]),
+            jacobian_residual_evals: count(c[2]),
+            jacobian_evals: count(c[3]),
+            linear_setups: count(c[4]),
+            nonlinear_iterations: count(c[5]),
+            error_test_failures: count(c[6]),
+            nonlinear_failures: count(c[7]),
+            root_evals: count(c[8]),
+            last_order: order,
+            last_step: hlast,
+            current_time: tcur,
+        }
+    }
+
+    /// The system.
+    pub fn system(&self) -> &F::System {
+        &self.ud.get().system
+    }
+
+    /// The system, mutably (e.g. to change a parameter between `solve` calls; call the family's
+    /// `reinit` afterwards if the change is discontinuous).
+    pub fn system_mut(&mut self) -> &mut F::System {
+        &mut self.ud.get_mut().system
+    }
+
+    /// Frees the integrator and returns the system.
+    pub fn into_system(self) -> F::System {
+        let Solver { mem, ud, .. } = self;
+        drop(mem);
+        ud.into_inner().system
+    }
+
+    /// Restarts at `t0` from `y0`, after the family validated its inputs and copied the rest of
+    /// its initial data into `extra`. Counters restart from zero.
+    pub(crate) fn reinit_at(&mut self, t0: f64, y0: &[f64]) -> Result<(), SolverError> {
+        self.y.as_mut_slice().copy_from_slice(y0);
+        self.ud.get_mut().diag.reset();
+        // SAFETY: live memory; the re-initialisation copies our vectors.
+        let code = unsafe { F::reinit(self.mem(), t0, &self.y, &self.extra) };
+        self.check(F::REINIT, code)?;
+        self.t = t0;
+        Ok(())
+    }
+
+    /// Number of unknowns.
+    pub(crate) fn n(&self) -> usize {
+        self.ud.get().n
+    }
+
+    pub(crate) fn mem(&self) -> Mem {
+        self.mem.0.as_ptr()
+    }
+
+    pub(crate) fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// The solution vector, as SUNDIALS receives it.
+    pub(crate) fn y_vec(&self) -> &NVec {
+        &self.y
+    }
+
+    pub(crate) fn extra(&self) -> &F::Extra {
+        &self.extra
+    }
+
+    pub(crate) fn extra_mut(&mut self) -> &mut F::Extra {
+        &mut self.extra
+    }
+
+    /// Forgets what the callbacks observed during the previous FFI call.
+    pub(crate) fn reset_diagnostics(&mut self) {
+        self.ud.get_mut().diag.reset();
+    }
+
+    /// SUNDIALS' last message.
+    pub(crate) fn message(&self) -> &str {
+        &self.ud.get().diag.message
+    }
+
+    fn steps(&self) -> i64 {
+        let mut nst: c_long = 0;
+        // SAFETY: live memory; the first counter is the step count.
+        unsafe { (F::FFI.counters[0])(self.mem(), &mut nst) };
+        nst
+    }
+
+    /// Calls one of the family's by-value setters and maps its code.
+    fn set<A: ByValue>(&self, setter: Setter<A>, value: A) -> Result<(), SolverError> {
+        // SAFETY: live memory; a by-value setter only stores its argument.
+        let code = unsafe { (setter.f)(self.mem(), value) };
+        self.check(setter.name, code)
+    }
+
+    /// Disables the stop time after it was reached (SUNDIALS 6.4 keeps it, later versions clear
+    /// it; we give the later behaviour everywhere) by moving it to the far end of the time axis.
+    fn clear_stop_time(&mut self) -> Result<(), SolverError> {
+        let mut h = 0.0;
+        // SAFETY: live memory.
+        unsafe { (F::FFI.get_last_step)(self.mem(), &mut h) };
+        let far = if h < 0.0 { -f64::MAX } else { f64::MAX };
+        self.set(F::FFI.set_stop_time, far)
+    }
+
+    /// Maps a non-zero setup code to an error.
+    pub(crate) fn check(&self, function: &'static str, code: c_int) -> Result<(), SolverError> {
+        if code == SUCCESS {
+            Ok(())
+        } else {
+            Err(self.error(function, code, self.t))
+        }
+    }
+
+    /// The error for a failed call of `function` that returned `code` at time `t`.
+    pub(crate) fn error(&self, function: &'static str, code: c_int, t: f64) -> SolverError {
+        let mut h = 0.0;
+        // SAFETY: live memory.
+        unsafe { (F::FFI.get_current_step)(self.mem(), &mut h) };
+        let diag = &self.ud.get().diag;
+        let kind = F::kind(code);
+        let cx = FailContext {
+            function,
+            code,
+            t,
+            steps: self.steps(),
+            step_size: h,
+            message: &diag.message,
+            failure: diag.failure.as_ref(),
+            main_callback: F::MAIN_CALLBACK,
+        };
+        match kind {
+            Kind::Other if diag.message.is_empty() => to_error(
+                kind,
+                &FailContext {
+                    message: F::flag_name(code),
+                    ..cx
+                },
+            ),
+            _ => to_error(kind, &cx),
+        }
+    }
+}
+
+/// Checks the size of the system and the time, then the lengths, then the finiteness of the
+/// initial data `(name, values)` (shared by every `new` and `reinit`).
+pub(crate) fn validate_inputs(
+    n: usize,
+    t0: f64,
+    initial: &[(&str, &[f64])],
+) -> Result<(), SolverError> {
+    if n == 0 {
+        return Err(SolverError::bad_input("the system has no unknowns"));
+    }
+    validate_time("t0", t0)?;
+    for (what, v) in initial {
+        check_len(what, v.len(), n)?;
+    }
+    initial
+        .iter()
+        .try_for_each(|(what, v)| check_finite(what, v))
+}
