@@ -10,9 +10,11 @@
 //!
 //! Stages: [`spec`] (inputs and errors) → `events` (numbering event conditions) → `compile`
 //! (arena → tape) → `tape` (interpreter) → `jacobian` (pattern and partials) → `system`
-//! (tapes + workspace) → [`CompiledDae`] / [`CompiledOde`].
+//! (tapes + workspace) → [`Compiled`] (what both forms share) → [`CompiledDae`] / [`CompiledOde`]
+//! (how each form is compiled, and its main function and Jacobian).
 
 mod compile;
+mod compiled;
 mod dae;
 mod events;
 mod jacobian;
@@ -26,6 +28,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use compiled::{Compiled, Explicit, Implicit};
 pub use dae::CompiledDae;
 pub use ode::CompiledOde;
 pub use params::ParamPrograms;

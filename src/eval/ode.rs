@@ -2,19 +2,15 @@
 
 use crate::expr::{ExprArena, Symbol};
 
-use super::spec::{EvalError, Location, OdeSpec, Point, TapeStats};
+use super::compiled::{Compiled, Explicit};
+use super::spec::{EvalError, Location, OdeSpec, Point};
 use super::system::{System, Workspace};
 use super::validate::{check, Layout};
 
-/// A compiled explicit ODE with its Jacobian `df/dy`, root functions and outputs.
-///
-/// Same contract as [`CompiledDae`](super::CompiledDae): immutable, `Send + Sync`, evaluation
-/// into caller buffers through a [`Workspace`], panics only on mismatched buffer lengths or a
-/// foreign workspace. `Point::yp` is never read and may be empty.
-#[derive(Clone, Debug)]
-pub struct CompiledOde {
-    sys: System,
-}
+/// A compiled explicit ODE `y' = f(t, y, p)` with its Jacobian `df/dy`, root functions and
+/// outputs (the contract and the shared methods are on [`Compiled`]). `Point::yp` is never read
+/// and may be empty.
+pub type CompiledOde = Compiled<Explicit>;
 
 impl CompiledOde {
     /// Validates `spec` and compiles it. A `Der(i)` in a root or output is replaced by `rhs[i]`
@@ -52,43 +48,7 @@ impl CompiledOde {
         let sys = System::build(
             arena, spec.n_y, spec.n_p, &spec.rhs, &roots, &outputs, false,
         )?;
-        Ok(Self { sys })
-    }
-
-    /// Number of states.
-    pub fn n_y(&self) -> usize {
-        self.sys.n_y
-    }
-
-    /// Number of parameters.
-    pub fn n_params(&self) -> usize {
-        self.sys.n_p
-    }
-
-    /// Number of outputs.
-    pub fn n_outputs(&self) -> usize {
-        self.sys.n_outputs()
-    }
-
-    /// Number of root functions: user roots first, then one crossing function per distinct
-    /// event-guarded condition.
-    pub fn n_roots(&self) -> usize {
-        self.sys.n_roots()
-    }
-
-    /// Number of user root functions.
-    pub fn n_user_roots(&self) -> usize {
-        self.sys.n_user_roots
-    }
-
-    /// Number of distinct event conditions (length of `Point::modes`).
-    pub fn n_crossings(&self) -> usize {
-        self.sys.n_crossings()
-    }
-
-    /// All scratch needed by the evaluation methods, sized once.
-    pub fn workspace(&self) -> Workspace {
-        self.sys.workspace()
+        Ok(Self::new(sys))
     }
 
     /// `out[i] = f_i(t, y, p)` with event branches held by `at.modes`. `out`: shape `[n_y]`.
@@ -96,12 +56,7 @@ impl CompiledOde {
         self.sys.main(ws, at, out);
     }
 
-    /// Sparsity pattern of `df/dy`: `(row, col)` pairs, column-major order, no duplicates.
-    pub fn jacobian_pattern(&self) -> &[(u32, u32)] {
-        self.sys.pattern()
-    }
-
-    /// Values of `df/dy` aligned with [`jacobian_pattern`](Self::jacobian_pattern).
+    /// Values of `df/dy` aligned with [`jacobian_pattern`](Compiled::jacobian_pattern).
     pub fn jacobian(&self, ws: &mut Workspace, at: &Point, values: &mut [f64]) {
         self.sys.jacobian(ws, at, 0.0, values);
     }
@@ -109,25 +64,5 @@ impl CompiledOde {
     /// Dense column-major `n_y × n_y` fill of `df/dy`. `out_col_major`: shape `[n_y * n_y]`.
     pub fn jacobian_dense(&self, ws: &mut Workspace, at: &Point, out_col_major: &mut [f64]) {
         self.sys.jacobian_dense(ws, at, 0.0, out_col_major);
-    }
-
-    /// User roots, then crossing functions, all computed directly. `out`: shape `[n_roots]`.
-    pub fn roots(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
-        self.sys.roots(ws, at, out);
-    }
-
-    /// Outputs, with event branches held by `at.modes`. `out`: shape `[n_outputs]`.
-    pub fn outputs(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
-        self.sys.outputs(ws, at, out);
-    }
-
-    /// Evaluates each event-guarded condition directly. `out`: shape `[n_crossings]`.
-    pub fn conditions(&self, ws: &mut Workspace, at: &Point, out: &mut [bool]) {
-        self.sys.conditions(ws, at, out);
-    }
-
-    /// Cost figures (the `residual` tape is the right-hand side).
-    pub fn stats(&self) -> TapeStats {
-        self.sys.stats()
     }
 }

@@ -1,0 +1,109 @@
+//! [`Compiled`]: a compiled system of either form, [`Implicit`]
+//! ([`CompiledDae`](super::CompiledDae), for IDA) or [`Explicit`]
+//! ([`CompiledOde`](super::CompiledOde), for CVODE), and everything the two forms share: sizes,
+//! the workspace, roots, outputs, event conditions, the Jacobian pattern and the cost figures.
+//!
+//! The form is a type parameter rather than two structs because both hold the same [`System`]
+//! and differ only in how they are compiled (`dae.rs`, `ode.rs`) and in the signature of the main
+//! function and its Jacobian; code that only records outputs or watches events (the simulator's
+//! integrator face) is written once over `Compiled<K>`.
+
+use std::marker::PhantomData;
+
+use super::spec::{Point, TapeStats};
+use super::system::{System, Workspace};
+
+/// The implicit form `F(t, y, y', p) = 0` (residuals; the Jacobian is `dF/dy + cj·dF/dy'`).
+#[derive(Clone, Copy, Debug)]
+pub enum Implicit {}
+
+/// The explicit form `y' = f(t, y, p)` (right-hand sides; the Jacobian is `df/dy`).
+#[derive(Clone, Copy, Debug)]
+pub enum Explicit {}
+
+/// A compiled system of form `K` with its Jacobian, root functions and outputs.
+///
+/// Immutable, `Send + Sync` and cheap to share: every evaluation writes into a caller-provided
+/// [`Workspace`] and output buffer and never allocates.
+///
+/// All evaluation methods panic if a slice of the [`Point`] is shorter than the layout, if an
+/// output buffer has the wrong length, or if the workspace was made by another system; these are
+/// programming errors, not data errors.
+#[derive(Clone, Debug)]
+pub struct Compiled<K> {
+    pub(super) sys: System,
+    form: PhantomData<K>,
+}
+
+impl<K> Compiled<K> {
+    pub(super) fn new(sys: System) -> Self {
+        Self {
+            sys,
+            form: PhantomData,
+        }
+    }
+
+    /// Number of unknowns (length of `y`, and of `yp` for the implicit form).
+    pub fn n_y(&self) -> usize {
+        self.sys.n_y
+    }
+
+    /// Number of parameters (length of `p`).
+    pub fn n_params(&self) -> usize {
+        self.sys.n_p
+    }
+
+    /// Number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.sys.n_outputs()
+    }
+
+    /// Number of root functions: user roots first, then one crossing function (`lhs - rhs`) per
+    /// distinct event-guarded `if` condition.
+    pub fn n_roots(&self) -> usize {
+        self.sys.n_roots()
+    }
+
+    /// Number of user root functions (the first `n_user_roots` of [`roots`](Self::roots)).
+    pub fn n_user_roots(&self) -> usize {
+        self.sys.n_user_roots
+    }
+
+    /// Number of distinct event conditions (length of `Point::modes`).
+    pub fn n_crossings(&self) -> usize {
+        self.sys.n_crossings()
+    }
+
+    /// All scratch needed by the evaluation methods, sized once.
+    pub fn workspace(&self) -> Workspace {
+        self.sys.workspace()
+    }
+
+    /// Sparsity pattern of the Jacobian (`dF/dy + cj·dF/dyp` implicit, `df/dy` explicit):
+    /// `(row, col)` pairs, column-major order, no duplicates.
+    pub fn jacobian_pattern(&self) -> &[(u32, u32)] {
+        self.sys.pattern()
+    }
+
+    /// User roots, then crossing functions, all computed directly. `out`: shape `[n_roots]`.
+    pub fn roots(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.sys.roots(ws, at, out);
+    }
+
+    /// Outputs, with event branches held by `at.modes`. `out`: shape `[n_outputs]`.
+    pub fn outputs(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.sys.outputs(ws, at, out);
+    }
+
+    /// Evaluates each event-guarded condition directly (for initialising `modes` and after
+    /// events). `out`: shape `[n_crossings]`.
+    pub fn conditions(&self, ws: &mut Workspace, at: &Point, out: &mut [bool]) {
+        self.sys.conditions(ws, at, out);
+    }
+
+    /// Cost figures: instruction counts of each tape (the `residual` tape is the right-hand side
+    /// of the explicit form), number of Jacobian non-zeros.
+    pub fn stats(&self) -> TapeStats {
+        self.sys.stats()
+    }
+}
