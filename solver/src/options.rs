@@ -148,6 +148,35 @@ pub struct CvodeOptions {
     pub linear_solver: LinearSolver,
 }
 
+impl CvodeOptions {
+    /// CVODE options with `method` and every setting of `ida` (all its fields are shared), so
+    /// that a caller driving either integrator builds its settings once, in one place.
+    pub fn from_ida(method: Method, ida: IdaOptions) -> Self {
+        // Destructured in full so that a field added to both is not forgotten here.
+        let IdaOptions {
+            tol,
+            max_step,
+            max_num_steps,
+            max_order,
+            init_step,
+            stop_time,
+            root_directions,
+            linear_solver,
+        } = ida;
+        CvodeOptions {
+            method,
+            tol,
+            max_step,
+            max_num_steps,
+            max_order,
+            init_step,
+            stop_time,
+            root_directions,
+            linear_solver,
+        }
+    }
+}
+
 /// The fields [`IdaOptions`] and [`CvodeOptions`] share, borrowed for validation and for their
 /// application, which `Solver` does once for both families.
 /// (`pub` only because the sealed `family::sealed::Api` names it; the module is private.)

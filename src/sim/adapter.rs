@@ -1,12 +1,18 @@
 //! The compiled evaluators seen as SUNDIALS systems, and a common face for both integrators so
 //! that one event loop drives either.
+//!
+//! [`Adapter<K>`](Adapter) wraps a [`Compiled<K>`](Compiled) of either form; it is a `DaeSystem`
+//! for the implicit form and an `OdeSystem` for the explicit one. [`Integrator`] is implemented
+//! once for every `fairway_solver::Solver<F>` that drives an adapter; the two things IDA and
+//! CVODE do differently for the event loop (where `y'` comes from, how to restart) are the
+//! [`Resume`] trait of each family.
 
 use fairway_solver::{
-    CallbackError, Cvode, DaeSystem, DenseMatMut, Ida, Mode, OdeSystem, SolverError, Stats,
-    StepOutcome,
+    CallbackError, CvodeFamily, DaeSystem, DenseMatMut, Family, IdaFamily, Mode, OdeSystem, Solver,
+    SolverError, Stats, StepOutcome,
 };
 
-use crate::eval::{CompiledDae, CompiledOde, Point, Workspace};
+use crate::eval::{Compiled, Explicit, Implicit, Point, Workspace};
 
 /// Parameters, held event modes and scratch: what a callback needs beside the state.
 pub struct Inputs {
@@ -19,6 +25,26 @@ pub struct Inputs {
 }
 
 impl Inputs {
+    /// Inputs for `model` with parameters `p`, each held mode set from its condition at the start
+    /// point `(t0, y0, yp0)` (`yp0` may be empty for the explicit form, which never reads it).
+    pub fn at_start<K>(model: &Compiled<K>, p: &[f64], t0: f64, y0: &[f64], yp0: &[f64]) -> Self {
+        let mut ws = model.workspace();
+        let mut modes = vec![false; model.n_crossings()];
+        let at = Point {
+            t: t0,
+            y: y0,
+            yp: yp0,
+            p,
+            modes: &[],
+        };
+        model.conditions(&mut ws, &at, &mut modes);
+        Inputs {
+            p: p.to_vec(),
+            modes,
+            ws,
+        }
+    }
+
     /// Runs `f` with the scratch and the evaluation point `(t, y, yp)` built from these
     /// parameters and modes (one place that splits the borrows, for every callback).
     fn at<R>(
@@ -49,12 +75,26 @@ fn finite(out: &[f64]) -> Result<(), CallbackError> {
     }
 }
 
-/// The residual system for IDA.
-pub struct DaeAdapter<'m> {
-    /// The compiled residual.
-    pub model: &'m CompiledDae,
+/// A compiled evaluator of form `K` with its inputs, as the integrator calls it.
+pub struct Adapter<'m, K> {
+    /// The compiled system.
+    pub model: &'m Compiled<K>,
     /// Inputs.
     pub inputs: Inputs,
+}
+
+/// The residual system for IDA.
+pub type DaeAdapter<'m> = Adapter<'m, Implicit>;
+
+/// The explicit ODE for CVODE.
+pub type OdeAdapter<'m> = Adapter<'m, Explicit>;
+
+impl<'m, K> Adapter<'m, K> {
+    /// The adapter for `model` with parameters `p`, its held modes set at the start point.
+    pub fn at_start(model: &'m Compiled<K>, p: &[f64], t0: f64, y0: &[f64], yp0: &[f64]) -> Self {
+        let inputs = Inputs::at_start(model, p, t0, y0, yp0);
+        Adapter { model, inputs }
+    }
 }
 
 impl DaeSystem for DaeAdapter<'_> {
@@ -108,14 +148,6 @@ impl DaeSystem for DaeAdapter<'_> {
         self.inputs.at(t, y, yp, |ws, at| m.roots(ws, at, out));
         Ok(())
     }
-}
-
-/// The explicit ODE for CVODE.
-pub struct OdeAdapter<'m> {
-    /// The compiled right-hand side.
-    pub model: &'m CompiledOde,
-    /// Inputs.
-    pub inputs: Inputs,
 }
 
 impl OdeSystem for OdeAdapter<'_> {
@@ -184,78 +216,117 @@ pub trait Integrator {
     fn roots(&mut self, yp: &[f64], out: &mut [f64]);
 }
 
-/// The parts of [`Integrator`] that are the same for both integrators: evaluations of the
-/// compiled model at the integrator's current point (not a hot path: once per output or event).
-macro_rules! evaluations_at_current_point {
-    ($yp:ident => $yp_used:expr) => {
-        fn outputs(&mut self, $yp: &[f64], out: &mut [f64]) {
-            let (t, y) = (self.t(), self.y().to_vec());
-            let sys = self.system_mut();
-            let m = sys.model;
-            sys.inputs
-                .at(t, &y, $yp_used, |ws, at| m.outputs(ws, at, out));
-        }
-        fn conditions(&mut self, $yp: &[f64], out: &mut [bool]) {
-            let (t, y) = (self.t(), self.y().to_vec());
-            let sys = self.system_mut();
-            let m = sys.model;
-            sys.inputs
-                .at(t, &y, $yp_used, |ws, at| m.conditions(ws, at, out));
-        }
-        fn roots(&mut self, $yp: &[f64], out: &mut [f64]) {
-            let (t, y) = (self.t(), self.y().to_vec());
-            let sys = self.system_mut();
-            let m = sys.model;
-            sys.inputs
-                .at(t, &y, $yp_used, |ws, at| m.roots(ws, at, out));
-        }
-        fn inputs(&mut self) -> &mut Inputs {
-            &mut self.system_mut().inputs
-        }
-        fn time(&self) -> f64 {
-            self.t()
-        }
-        fn state(&self) -> &[f64] {
-            self.y()
-        }
-        fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-            self.solve(tout, Mode::Normal)
-        }
-        fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
-            self.solve(tout, Mode::OneStep)
-        }
-    };
+/// What one integrator family does its own way for the event loop.
+pub trait Resume: Family + Sized {
+    /// The derivative at the current point, written into `out` (shape `[n_y]`).
+    fn derivative(solver: &mut Solver<Self>, out: &mut [f64]);
+    /// Restarts at `t` from `y` after an event; `t_next` is the next output time.
+    fn restart(
+        solver: &mut Solver<Self>,
+        t: f64,
+        y: &[f64],
+        t_next: f64,
+    ) -> Result<(), SolverError>;
 }
 
-impl Integrator for Ida<DaeAdapter<'_>> {
-    evaluations_at_current_point!(yp => yp);
+impl Resume for IdaFamily<DaeAdapter<'_>> {
+    /// IDA returns `y'` with `y`.
+    fn derivative(ida: &mut Solver<Self>, out: &mut [f64]) {
+        out.copy_from_slice(ida.yp());
+    }
 
+    /// Keeps the pre-event `y'` as the guess and makes the algebraic unknowns and the
+    /// derivatives consistent with the new `y`.
+    fn restart(ida: &mut Solver<Self>, t: f64, y: &[f64], t_next: f64) -> Result<(), SolverError> {
+        let yp = ida.yp().to_vec();
+        ida.reinit(t, y, &yp)?;
+        ida.calc_ic(t_next)
+    }
+}
+
+impl Resume for CvodeFamily<OdeAdapter<'_>> {
+    /// CVODE returns no derivative: the right-hand side gives it.
+    fn derivative(cv: &mut Solver<Self>, out: &mut [f64]) {
+        at_current_point(cv, &[], |m, ws, at| m.rhs(ws, at, out));
+    }
+
+    fn restart(cv: &mut Solver<Self>, t: f64, y: &[f64], _t_next: f64) -> Result<(), SolverError> {
+        cv.reinit(t, y)
+    }
+}
+
+/// What the integrator face needs from the system an integrator drives: its compiled model and
+/// inputs (the lifetime of the model stays inside the adapter, out of the generic impls).
+pub trait Adapted {
+    /// The form of the compiled model ([`Implicit`] or [`Explicit`]).
+    type Form;
+    /// The compiled model and the inputs, borrowed apart.
+    fn split(&mut self) -> (&Compiled<Self::Form>, &mut Inputs);
+}
+
+impl<K> Adapted for Adapter<'_, K> {
+    type Form = K;
+    fn split(&mut self) -> (&Compiled<K>, &mut Inputs) {
+        (self.model, &mut self.inputs)
+    }
+}
+
+type FormOf<F> = <<F as Family>::System as Adapted>::Form;
+
+/// Runs `f` on the compiled model at the integrator's current point with derivative `yp` (not a
+/// hot path: once per output or event, so copying the state is fine).
+fn at_current_point<F, R>(
+    solver: &mut Solver<F>,
+    yp: &[f64],
+    f: impl FnOnce(&Compiled<FormOf<F>>, &mut Workspace, &Point<'_>) -> R,
+) -> R
+where
+    F: Family,
+    F::System: Adapted,
+{
+    let (t, y) = (solver.t(), solver.y().to_vec());
+    let (m, inputs) = solver.system_mut().split();
+    inputs.at(t, &y, yp, |ws, at| f(m, ws, at))
+}
+
+impl<F> Integrator for Solver<F>
+where
+    F: Resume,
+    F::System: Adapted,
+{
+    fn advance(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+        self.solve(tout, Mode::Normal)
+    }
+    fn step(&mut self, tout: f64) -> Result<StepOutcome, SolverError> {
+        self.solve(tout, Mode::OneStep)
+    }
+    fn time(&self) -> f64 {
+        self.t()
+    }
+    fn state(&self) -> &[f64] {
+        self.y()
+    }
     fn derivative(&mut self, out: &mut [f64]) {
-        out.copy_from_slice(self.yp());
+        F::derivative(self, out);
     }
     fn restart(&mut self, t: f64, y: &[f64], t_next: f64) -> Result<(), SolverError> {
-        let yp = self.yp().to_vec();
-        self.reinit(t, y, &yp)?;
-        self.calc_ic(t_next)
+        F::restart(self, t, y, t_next)
+    }
+    fn inputs(&mut self) -> &mut Inputs {
+        self.system_mut().split().1
     }
     fn stats(&self) -> Stats {
-        Ida::stats(self)
+        Solver::stats(self)
     }
-}
-
-impl Integrator for Cvode<OdeAdapter<'_>> {
-    evaluations_at_current_point!(_yp => &[]);
-
-    fn derivative(&mut self, out: &mut [f64]) {
-        let (t, y) = (self.t(), self.y().to_vec());
-        let sys = self.system_mut();
-        let m = sys.model;
-        sys.inputs.at(t, &y, &[], |ws, at| m.rhs(ws, at, out));
+    // The explicit form never reads `yp` (its rates are substituted by the right-hand side), so
+    // passing it on is the same for both forms.
+    fn outputs(&mut self, yp: &[f64], out: &mut [f64]) {
+        at_current_point(self, yp, |m, ws, at| m.outputs(ws, at, out));
     }
-    fn restart(&mut self, t: f64, y: &[f64], _t_next: f64) -> Result<(), SolverError> {
-        self.reinit(t, y)
+    fn conditions(&mut self, yp: &[f64], out: &mut [bool]) {
+        at_current_point(self, yp, |m, ws, at| m.conditions(ws, at, out));
     }
-    fn stats(&self) -> Stats {
-        Cvode::stats(self)
+    fn roots(&mut self, yp: &[f64], out: &mut [f64]) {
+        at_current_point(self, yp, |m, ws, at| m.roots(ws, at, out));
     }
 }

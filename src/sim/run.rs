@@ -5,12 +5,12 @@ use fairway_solver::{
     Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, Stats, StepOutcome, Tolerances,
 };
 
-use super::adapter::{DaeAdapter, Inputs, Integrator, OdeAdapter};
+use super::adapter::{Adapter, DaeAdapter, Integrator};
 use super::error::SimError;
 use super::model::CompiledModel;
 use super::options::{OutputTimes, SimOptions, SolverChoice};
 use super::result::{EventRecord, SimResult};
-use crate::eval::Point;
+use crate::eval::Compiled;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`]).
 pub fn simulate(
@@ -34,102 +34,84 @@ pub fn simulate(
         model: model.name.clone(),
         source,
     };
+    let t0 = opts.t_start;
     let choice = match opts.solver {
         SolverChoice::Auto if model.ode.is_some() => SolverChoice::CvodeBdf,
         SolverChoice::Auto => SolverChoice::Ida,
         other => other,
     };
-    // User events watch one direction; held-branch crossings both (one per condition of the
-    // evaluator that integrates: the DAE's or the ODE's tapes number them).
-    let directions = |n_crossings: usize| -> Vec<i32> {
-        model
-            .events
-            .iter()
-            .map(|e| e.direction)
-            .chain(std::iter::repeat_n(0, n_crossings))
-            .collect()
-    };
     let tol = Tolerances {
         rtol: opts.rtol,
         atol: absolute_tolerances(model, opts)?,
     };
-    match choice {
+    let run = match choice {
         SolverChoice::Ida | SolverChoice::Auto => {
-            let mut inputs = Inputs {
-                p: p.to_vec(),
-                modes: vec![false; model.dae.n_crossings()],
-                ws: model.dae.workspace(),
-            };
             let yp0 = vec![0.0; y0.len()];
-            let at = Point {
-                t: opts.t_start,
-                y: &y0,
-                yp: &yp0,
-                p,
-                modes: &[],
-            };
-            let mut modes = vec![false; model.dae.n_crossings()];
-            model.dae.conditions(&mut inputs.ws, &at, &mut modes);
-            inputs.modes = modes;
-            let sys = DaeAdapter {
-                model: &model.dae,
-                inputs,
-            };
-            let o = IdaOptions {
-                tol,
-                max_step: opts.max_step,
-                max_num_steps: Some(opts.max_steps),
-                stop_time: Some(opts.t_end),
-                root_directions: Some(directions(model.dae.n_crossings())),
-                ..IdaOptions::default()
-            };
-            let mut ida = Ida::new(sys, opts.t_start, &y0, &yp0, &o).map_err(solver_err)?;
-            let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states).collect();
-            ida.set_differential(&diff).map_err(solver_err)?;
-            if !opts.algebraic_error_test && model.n_states < y0.len() {
-                ida.set_suppress_alg(true).map_err(solver_err)?;
-            }
-            ida.calc_ic(first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, &times, "ida").map_err(|e| e.into_sim_error(model))
+            let sys = Adapter::at_start(&model.dae, p, t0, &y0, &yp0);
+            let o = integrator_options(model, &model.dae, opts, tol);
+            let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
+            initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
+            run_loop(model, &mut ida, opts, &times, "ida")
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = &model.ode else {
                 return Err(SimError::NotAnOde(model.name.clone()));
             };
-            let mut inputs = Inputs {
-                p: p.to_vec(),
-                modes: vec![false; ode.n_crossings()],
-                ws: ode.workspace(),
-            };
-            let at = Point {
-                t: opts.t_start,
-                y: &y0,
-                yp: &[],
-                p,
-                modes: &[],
-            };
-            let mut modes = vec![false; ode.n_crossings()];
-            ode.conditions(&mut inputs.ws, &at, &mut modes);
-            inputs.modes = modes;
-            let sys = OdeAdapter { model: ode, inputs };
             let (method, name) = if choice == SolverChoice::CvodeAdams {
                 (Method::Adams, "cvode-adams")
             } else {
                 (Method::Bdf, "cvode-bdf")
             };
-            let o = CvodeOptions {
-                method,
-                tol,
-                max_step: opts.max_step,
-                max_num_steps: Some(opts.max_steps),
-                stop_time: Some(opts.t_end),
-                root_directions: Some(directions(ode.n_crossings())),
-                ..CvodeOptions::default()
-            };
-            let mut cv = Cvode::new(sys, opts.t_start, &y0, &o).map_err(solver_err)?;
-            run_loop(model, &mut cv, opts, &times, name).map_err(|e| e.into_sim_error(model))
+            let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
+            let o = CvodeOptions::from_ida(method, integrator_options(model, ode, opts, tol));
+            let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
+            run_loop(model, &mut cv, opts, &times, name)
         }
+    };
+    run.map_err(|e| e.into_sim_error(model))
+}
+
+/// The settings both integrators get from the simulation options (CVODE adds its method): the
+/// one place for a setting that applies to either, such as a linear-solver choice.
+///
+/// User events watch one direction; held-branch crossings both (one per condition of the
+/// evaluator that integrates: the DAE's or the ODE's tapes number them).
+fn integrator_options<K>(
+    model: &CompiledModel,
+    evaluator: &Compiled<K>,
+    opts: &SimOptions,
+    tol: Tolerances,
+) -> IdaOptions {
+    let directions = model
+        .events
+        .iter()
+        .map(|e| e.direction)
+        .chain(std::iter::repeat_n(0, evaluator.n_crossings()))
+        .collect();
+    IdaOptions {
+        tol,
+        max_step: opts.max_step,
+        max_num_steps: Some(opts.max_steps),
+        stop_time: Some(opts.t_end),
+        root_directions: Some(directions),
+        ..IdaOptions::default()
     }
+}
+
+/// Marks states and algebraic unknowns, and makes the start consistent (`IDACalcIC`).
+fn initialise_ida(
+    model: &CompiledModel,
+    ida: &mut Ida<DaeAdapter<'_>>,
+    opts: &SimOptions,
+    first_out: f64,
+) -> Result<(), SolverError> {
+    let n_y = ida.y().len();
+    let diff: Vec<bool> = (0..n_y).map(|i| i < model.n_states).collect();
+    ida.set_differential(&diff)?;
+    if !opts.algebraic_error_test && model.n_states < n_y {
+        ida.set_suppress_alg(true)?;
+    }
+    ida.calc_ic(first_out)
 }
 
 fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
