@@ -148,8 +148,39 @@ pub struct CvodeOptions {
     pub linear_solver: LinearSolver,
 }
 
-/// The fields [`IdaOptions`] and [`CvodeOptions`] share, borrowed for validation.
-pub(crate) struct CommonOptions<'a> {
+impl CvodeOptions {
+    /// CVODE options with `method` and every setting of `ida` (all its fields are shared), so
+    /// that a caller driving either integrator builds its settings once, in one place.
+    pub fn from_ida(method: Method, ida: IdaOptions) -> Self {
+        // Destructured in full so that a field added to both is not forgotten here.
+        let IdaOptions {
+            tol,
+            max_step,
+            max_num_steps,
+            max_order,
+            init_step,
+            stop_time,
+            root_directions,
+            linear_solver,
+        } = ida;
+        CvodeOptions {
+            method,
+            tol,
+            max_step,
+            max_num_steps,
+            max_order,
+            init_step,
+            stop_time,
+            root_directions,
+            linear_solver,
+        }
+    }
+}
+
+/// The fields [`IdaOptions`] and [`CvodeOptions`] share, borrowed for validation and for their
+/// application, which `Solver` does once for both families.
+/// (`pub` only because the sealed `family::sealed::Api` names it; the module is private.)
+pub struct CommonOptions<'a> {
     pub tol: &'a Tolerances,
     pub max_step: Option<f64>,
     pub max_num_steps: Option<i64>,
@@ -158,6 +189,7 @@ pub(crate) struct CommonOptions<'a> {
     pub init_step: Option<f64>,
     pub stop_time: Option<f64>,
     pub root_directions: Option<&'a [i32]>,
+    pub linear_solver: LinearSolver,
 }
 
 impl CommonOptions<'_> {
@@ -229,6 +261,7 @@ mod tests {
             init_step: None,
             stop_time: None,
             root_directions: None,
+            linear_solver: LinearSolver::Dense,
         }
     }
 
