@@ -1,7 +1,8 @@
 //! The 6-DOF golfer (models/golf/golfer.toml) swinging the rigid club through the Table-1 swing
 //! of McNally & McPhee (2018): energy balance, physiological joint ranges, the swing's events
-//! next to the paper's, the swing-file reader's errors, and the grip-kinematics figure
-//! (docs/figures/grip_kinematics.svg, the paper's Figure 3 layout).
+//! next to the paper's, the swing-file reader's errors, and the grip kinematics drawn as the
+//! paper's Figure 3 (into a temporary directory; `cargo run --release --example grip_figure`
+//! writes docs/figures/grip_kinematics.svg).
 //!
 //! The paper's numbers (3:1 tempo, impact at 0.968 s, 164 km/h) are printed beside ours (run
 //! with `--nocapture`) and tabulated in docs/golf-model.md. They are not asserted here: the [P]
@@ -238,114 +239,26 @@ fn a_taller_golfer_is_a_parameter_change() {
     assert!((get("hip.r_z") - 0.496 * 1.90).abs() < 1e-12);
 }
 
+/// The figure's drawing code (the `grip_figure` example writes docs/figures/grip_kinematics.svg;
+/// `.ci/run` checks that the committed file is current).
+#[path = "../examples/grip_figure/plot.rs"]
+mod grip_plot;
+
 #[test]
 fn grip_kinematics_figure() {
-    let s = table1_swing();
-    let range = swing_range(s);
-    let t = &s.result.times[range.clone()];
-    let t_end = s.metrics.lowest_time_s;
-    let progress: Vec<f64> = t.iter().map(|x| 100.0 * x / t_end).collect();
-    let get = |n: &str| series(s, n)[range.clone()].to_vec();
-    let pos = [
-        get("grip_pos.r_x"),
-        get("grip_pos.r_y"),
-        get("grip_pos.r_z"),
-    ];
-    let ang = [
-        get("grip_euler.alpha"),
-        get("grip_euler.beta"),
-        get("grip_euler.gamma"),
-    ]
-    .map(|v| v.iter().map(|a| a.to_degrees()).collect::<Vec<_>>());
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures/grip_kinematics.svg");
-    std::fs::create_dir_all(out.parent().expect("docs/figures")).expect("mkdir");
-    plot(&out, &progress, &pos, &ang).expect("plot");
+    let g = grip_plot::GripSeries::of(table1_swing()).unwrap_or_else(|e| panic!("{e}"));
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("grip_kinematics.svg");
+    grip_plot::plot(&out, &g).expect("plot");
     let svg = std::fs::read_to_string(&out).expect("svg written");
     assert!(
         svg.contains("<svg") && svg.contains("grip x"),
         "figure has its curves"
     );
     // The grip rises from address to the top and comes back down near its address height.
-    let z = &pos[2];
+    let z = &g.pos[2];
     let top = z.iter().cloned().fold(f64::MIN, f64::max);
     assert!(top > z[0] + 0.4, "grip rises {:.2} -> {top:.2} m", z[0]);
-}
-
-type PlotResult = Result<(), Box<dyn std::error::Error>>;
-
-/// Two panels as the paper's Figure 3: (a) grip position, (b) grip Y-X-Z Euler angles, against
-/// swing progress from address (0 %) to the clubhead's lowest point (100 %).
-fn plot(out: &Path, x: &[f64], pos: &[Vec<f64>; 3], ang: &[Vec<f64>; 3]) -> PlotResult {
-    use plotters::prelude::*;
-    let root = SVGBackend::new(out, (1000, 420)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (left, right) = root.split_horizontally(500);
-    let colors = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-    ];
-    let panels = [
-        (
-            &left,
-            pos,
-            "(a) grip position",
-            "position [m]",
-            [
-                "grip x (to target)",
-                "grip y (away from ball)",
-                "grip z (up)",
-            ],
-        ),
-        (
-            &right,
-            ang,
-            "(b) grip orientation, Y-X-Z Euler",
-            "angle [deg]",
-            [
-                "alpha (about Y)",
-                "beta (about new X)",
-                "gamma (about newest Z)",
-            ],
-        ),
-    ];
-    for (area, series, title, ylabel, labels) in panels {
-        let (lo, hi) = series
-            .iter()
-            .flatten()
-            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-        let pad = 0.05 * (hi - lo).max(1e-9);
-        let mut chart = ChartBuilder::on(area)
-            .caption(title, ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..100.0, (lo - pad)..(hi + pad))?;
-        chart
-            .configure_mesh()
-            .x_desc("swing progress, address -> lowest clubhead point [%]")
-            .y_desc(ylabel)
-            .draw()?;
-        for ((v, label), color) in series.iter().zip(labels).zip(colors) {
-            chart
-                .draw_series(LineSeries::new(
-                    x.iter().cloned().zip(v.iter().cloned()),
-                    color.stroke_width(2),
-                ))?
-                .label(label)
-                .legend(move |(px, py)| {
-                    PathElement::new(vec![(px, py), (px + 18, py)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerLeft)
-            .draw()?;
-    }
-    root.present()?;
-    Ok(())
 }
 
 #[test]
