@@ -4,7 +4,7 @@
 //! The reducer hands over expressions over a fixed layout (`Var(i)` = `y[i]`, `Der(i)` = `yp[i]`,
 //! `Param(k)` = `p[k]`, `Time` = `t`). [`CompiledDae::compile`] turns the residuals, their
 //! Jacobian, the root functions and the outputs into flat tapes of compact instructions over a
-//! register file ([`tape`]); the compiled object is immutable and `Send + Sync`, and all scratch
+//! register file (module `tape`); the compiled object is immutable and `Send + Sync`, and all scratch
 //! lives in a [`Workspace`] made once per thread. Parameters are runtime inputs, never baked in,
 //! so one compiled system serves every parameter vector an optimizer tries.
 //!

@@ -1,10 +1,10 @@
-//! Calibrating the golfer's unpublished ([P]) parameters against the swing the paper reports.
+//! Calibrating the golfer's unpublished (\[P]) parameters against the swing the paper reports.
 //!
 //! McNally & McPhee (2018) publish the optimal generator timings (Table 1) and the outcome of
 //! that swing (section 3): impact at t = 0.968 s, clubhead 164 km/h at impact, a ≈ 3:1 tempo,
 //! the ball teed far forward and as high as a 4 in (101.6 mm) tee allows. They do not publish
 //! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (notes 1.2,
-//! 10). This module fits those [P] values ([`PARAMETERS`]) so that the golfer, swung with the
+//! 10). This module fits those \[P] values ([`PARAMETERS`]) so that the golfer, swung with the
 //! paper's Table-1 timings held **fixed**, reproduces the paper's outcome.
 //!
 //! # Impact
@@ -29,7 +29,7 @@
 //! # Procedure
 //! [`SwingCalibration::fit`]: optionally a short global CRS2-LM pass (fixed seed), then a BOBYQA
 //! polish, both inside the bounds. The golfer is compiled once; every evaluation is one swing
-//! with the [P] values set through parameter overrides (dependent parameters, e.g. the address
+//! with the \[P] values set through parameter overrides (dependent parameters, e.g. the address
 //! wrist angle from `z_face_address`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
 
 use std::time::Instant;
@@ -76,7 +76,7 @@ pub const JOINT_RANGES_DEG: [(&str, f64, f64); 6] = [
 /// the ranges themselves.
 pub const RANGE_MARGIN_DEG: f64 = 1.0;
 
-/// A free [P] parameter of the golfer model and its plausible range (SI units).
+/// A free \[P] parameter of the golfer model and its plausible range (SI units).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SwingParam {
     /// Top-level parameter name in models/golf/golfer.toml.
@@ -90,7 +90,7 @@ pub struct SwingParam {
 /// Number of fitted parameters.
 pub const N_PARAMS: usize = 10;
 
-/// The fitted [P] parameters, in the order of every value array of this module. Ranges (the
+/// The fitted \[P] parameters, in the order of every value array of this module. Ranges (the
 /// reasoning is in docs/golf-model.md, "Calibration against the paper's swing"):
 /// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength (notes 1.2:
 ///   shoulder horizontal adduction 80-120, arm rotation 40-60, two wrists about 40, widened by

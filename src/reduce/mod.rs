@@ -99,8 +99,8 @@ pub struct StructureReport {
     pub warnings: Vec<String>,
 }
 
-/// The system handed to the evaluator: expressions over the layout `Var(i)` = y[i],
-/// `Der(i)` = y'[i], `Param(k)` = p[k], `Time` = t.
+/// The system handed to the evaluator: expressions over the layout `Var(i)` = `y[i]`,
+/// `Der(i)` = `y'[i]`, `Param(k)` = `p[k]`, `Time` = `t`.
 #[derive(Clone, Debug)]
 pub struct ReducedSystem {
     /// Model name.
