@@ -48,9 +48,6 @@ pub const TARGET_IMPACT_TIME_S: f64 = 0.968;
 pub const TARGET_TEMPO: f64 = 3.0;
 /// Highest reach of a 4 in tee, m (seed section 2.3: 101.6 mm).
 pub const TEE_REACH_M: f64 = 0.1016;
-/// The paper's attack angle at impact, degrees (reported beside ours, not fitted: it belongs to
-/// the paper's flexible club).
-pub const PAPER_ATTACK_ANGLE_DEG: f64 = 11.9;
 
 /// Stop time of every calibration swing, s (as `fairway swing`: past the paper's impact).
 pub const T_END: f64 = 1.1;
