@@ -1,11 +1,11 @@
 //! The actuator library (models/library/actuators.toml) run through the engine with the harness
-//! models models/reference/actuator_*.toml: the torque-velocity scaling of seed eqs. (4)-(5) at
-//! the paper's Figure 2 example, the activation curve of eq. (1), the shoulder split of eqs.
-//! (2)-(3), the double-exponential passive torque, and the energy balance of a driven joint.
+//! models models/reference/actuator_*.toml: the torque-velocity scaling of \[McNally2018] eqs.
+//! 4-5 at the paper's Figure 2 example, the activation curve of eq. (1), the shoulder split of
+//! eqs. (2)-(3), the double-exponential passive torque, and the energy balance of a driven joint.
 //!
-//! Reference values are computed here from the published formulas (McNally & McPhee 2018, doi
-//! 10.3390/proceedings2060243, section 2.1; ../shared/reference/golf-model.md sections 2 and 4),
-//! written out independently of the model file, plus a few numbers worked by hand.
+//! Reference values are computed here from the published formulas (\[McNally2018] §2.1;
+//! golf-data §2 and §4, i.e. docs/golf-data.md), written out independently of the model file,
+//! plus a few numbers worked by hand.
 
 mod common;
 
@@ -18,14 +18,14 @@ const SHOULDER: &str = "models/reference/actuator_shoulder.toml";
 const PASSIVE: &str = "models/reference/actuator_passive.toml";
 const JOINT: &str = "models/reference/actuator_joint.toml";
 
-// The seed's Figure 2 example (section 2.1) and the van Soest constants it uses.
+// The Figure 2 example of [McNally2018] (section 2.1) and the [vanSoest1993] constants it uses.
 const T_FIG2: f64 = 50.0; // N*m
 const OMEGA_MAX: f64 = 10.0; // rad/s
 const GAMMA: f64 = 3.0;
 const S: f64 = 2.0;
 const T_R: f64 = 1.5;
 
-/// Seed eq. (4) for w >= 0 (clamped to 0 above omega_max, golf-model.md 2.2) and eq. (5) for
+/// \[McNally2018] eq. (4) for w >= 0 (clamped to 0 above omega_max, golf-data §2.2) and eq. (5) for
 /// w < 0, as published: the torque-velocity factor T_new / T.
 fn f_v(w: f64, omega_max: f64) -> f64 {
     if w < 0.0 {
@@ -149,7 +149,7 @@ fn eccentric_slope_is_s_times_concentric_slope_and_the_curve_is_continuous_at_ze
     assert_abs("eq. (5) extrapolated to 0-", f0_minus, 1.0, 1e-5);
     let slope_plus = (-3.0 + 4.0 * f[2] - f[3]) / (2.0 * d);
     let slope_minus = (3.0 - 4.0 * f[1] + f[0]) / (2.0 * d);
-    let concentric = -(1.0 + GAMMA) / OMEGA_MAX; // golf-model.md 2.2
+    let concentric = -(1.0 + GAMMA) / OMEGA_MAX; // golf-data §2.2
     assert_rel("concentric slope at 0+", slope_plus, concentric, 2e-5);
     assert_rel("eccentric slope at 0-", slope_minus, S * concentric, 2e-5);
     assert_rel("slope factor", slope_minus / slope_plus, S, 2e-5);
@@ -202,7 +202,7 @@ fn ramp_through_both_switches_follows_the_curve_everywhere() {
 #[test]
 fn backswing_generator_gives_the_mirrored_curve() {
     // A negative T_m works in the negative direction: tau(-T, w) = -tau(T, -w) (w_eff = w sign
-    // T_m, golf-model.md 2.2 [I]).
+    // T_m, golf-data §2.2 [I]).
     let (_, model) = compile(TORQUE_VELOCITY);
     let times: Vec<f64> = (1..100).map(|k| k as f64 * 0.02).collect();
     let down = run(
@@ -278,7 +278,7 @@ fn activation_follows_eq_1() {
             1e-9,
         );
     }
-    // After t_off it equals T_m (exp(-t'/tau_deact) - exp(-t/tau_act)) (golf-model.md 2.1).
+    // After t_off it equals T_m (exp(-t'/tau_deact) - exp(-t/tau_act)) (golf-data §2.1).
     let t = 0.45;
     let alt = t_m * ((-(t - t_off) / tau_deact).exp() - (-(t - t_on) / tau_act).exp());
     assert_abs("the decaying form", value_at(&r, "gen.tau", t), alt, 1e-9);
@@ -304,7 +304,7 @@ fn shoulder_split_at_the_optimal_ratio() {
     assert_eq!((t_s, r), (100.0, 0.856));
     let t_h = param(&model, &p, "split.T_h");
     let t_v = param(&model, &p, "split.T_v");
-    // golf-model.md 2.4: T_h = 0.760 T_s, T_v = 0.650 T_s (to the three digits given).
+    // golf-data §2.4: T_h = 0.760 T_s, T_v = 0.650 T_s (to the three digits given).
     assert_abs("T_h / T_s", t_h / t_s, 0.760, 5e-4);
     assert_abs("T_v / T_s", t_v / t_s, 0.650, 5e-4);
     assert_abs("T_h", t_h, (t_s * t_s / (1.0 + r * r)).sqrt(), 1e-12);
@@ -350,13 +350,13 @@ fn shoulder_split_at_the_optimal_ratio() {
     );
 }
 
-// The [P] torso profile of golf-model.md 4.3, the library's defaults.
+// The [P] torso profile of golf-data §4.3, the library's defaults.
 const K: [f64; 4] = [-0.25, 20.0, 0.25, -20.0];
 const THETA_UP: f64 = 0.87;
 const THETA_LOW: f64 = -0.87;
 const C: f64 = 0.5;
 
-/// golf-model.md 4.2: K1 exp(K2 (q - theta_up)) + K3 exp(K4 (q - theta_low)) - c qd.
+/// golf-data §4.2: K1 exp(K2 (q - theta_up)) + K3 exp(K4 (q - theta_low)) - c qd.
 fn passive(q: f64, qd: f64) -> f64 {
     K[0] * (K[1] * (q - THETA_UP)).exp() + K[2] * (K[3] * (q - THETA_LOW)).exp() - C * qd
 }

@@ -273,7 +273,7 @@ fn coefficients_at(aero: AeroModel, v: f64, s: f64) -> (f64, f64, f64, f64) {
 
 #[test]
 fn smits_smith_coefficients_match_the_published_formula() {
-    // Smits & Smith (1994), Science and Golf II pp. 340-347 (reference notes 5.4):
+    // [SmitsSmith1994] as transcribed in golf-data §6 (docs/golf-data.md):
     // C_D = 0.24 + 0.18 S + 0.06 sin(pi (Re - 9e4)/2e5), C_L = 0.54 S^0.4. At S = 0.1 and
     // Re = 1.5e5 (V = Re mu / (rho d) = 52.7303 m/s), by hand:
     // C_D = 0.24 + 0.018 + 0.06 sin(0.3 pi) = 0.258 + 0.06 * 0.809017 = 0.306541,
@@ -283,13 +283,13 @@ fn smits_smith_coefficients_match_the_published_formula() {
     assert!((re - 1.5e5).abs() < 1e-6);
     assert!((cd - 0.306541).abs() < 1e-6, "{cd}");
     assert!((cl - 0.214978).abs() < 1e-6, "{cl}");
-    // Decay 0.0004 rpm/s per mph per rpm = 8.95e-4 1/m times V (reference notes).
+    // Decay 0.0004 rpm/s per mph per rpm = 8.95e-4 1/m times V (golf-data §6).
     assert!((decay / v - 8.95e-4).abs() < 1e-6);
 }
 
 #[test]
 fn lyu_coefficients_match_the_published_fits_on_both_sides_of_32_mps() {
-    // Lyu et al. (2018), Proceedings 2(6) 238 (reference notes 5.4), rho 1.2, mu 1.8e-5:
+    // [Lyu2018] as transcribed in golf-data §6, rho 1.2, mu 1.8e-5:
     // V = 33 m/s: Re = 1.2*33*0.04267/1.8e-5 = 93874, C_D = 1.91e-11 Re^2 - 5.40e-6 Re + 0.56
     //   = 0.168316 - 0.506920 + 0.56 = 0.221396;
     // V = 31 m/s: Re = 88184.67, C_D = 1.29e-10 Re^2 - 2.59e-5 Re + 1.50

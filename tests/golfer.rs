@@ -67,16 +67,16 @@ fn work_of_the_joint_torques_equals_the_change_of_mechanical_energy() {
 /// Physiological ranges, degrees, in the golfer model's joint angles (all + in the downswing
 /// direction), with their sources (docs/golf-model.md, "Joint ranges"):
 /// - pelvis about the vertical: elite pelvis turn at the top 40-60 deg, at impact ~40 deg open
-///   (Myers et al. 2008, J Sports Sci 26:181 [R]); hips and knees allow about 70 deg: +-70;
-/// - torso relative to the pelvis (X-factor): elite maxima 45-60 deg (Myers et al. 2008 [R]);
+///   (\[Myers2008] [R]); hips and knees allow about 70 deg: +-70;
+/// - torso relative to the pelvis (X-factor): elite maxima 45-60 deg (\[Myers2008] [R]);
 ///   thoraco-lumbar axial rotation about 60-70 deg each way: +-70;
 /// - shoulder horizontal: adduction across the chest to about 130-140 deg from the abducted arm
-///   (AAOS normal range of motion [R]; golf-model.md 4.3: 2.3 rad) and abduction to about 30 deg
+///   (\[AAOS] normal range of motion [R]; golf-data §4.3: 2.3 rad) and abduction to about 30 deg
 ///   behind the frontal plane: in this model's angle, 90 - 145 = -55 to 90 + 30 = 120;
-/// - shoulder vertical: flexion 0-180 deg (AAOS [R]), arm above the head impossible for a golf
+/// - shoulder vertical: flexion 0-180 deg (\[AAOS] [R]), arm above the head impossible for a golf
 ///   swing; extension 50 deg: 90 - 170 = -80 to 90 + 50 = 140;
 /// - arm long-axis rotation of a straight arm: forearm pronation/supination about +-80 deg plus
-///   humeral internal/external rotation about +-70 deg (AAOS [R]): +-150 from the address;
+///   humeral internal/external rotation about +-70 deg (\[AAOS] [R]): +-150 from the address;
 /// - wrist: club-lead-arm angle from about 60 deg (the most lag measured in elite downswings
 ///   [R]) to 180 deg (club in line with the arm; ulnar deviation of ~30 deg past it would be
 ///   anatomically possible but never used before impact).

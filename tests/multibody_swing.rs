@@ -1,4 +1,4 @@
-//! The double-pendulum golf swing of ../shared/reference/reference-problems.md section 3, built
+//! The double-pendulum golf swing of reference-problems §2 (docs/reference-problems.md), built
 //! from the multibody library in models/reference/double_pendulum_swing.toml, against the
 //! published clubhead speeds and event times (four independent codes agree to 3e-11 m/s).
 

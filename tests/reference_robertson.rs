@@ -2,9 +2,9 @@
 //! of `examples/ida/serial/idaRoberts_dns.c` and a high-accuracy solution, as a DAE with IDA and
 //! as an ODE with CVODE BDF.
 //!
-//! Reference data: /work/shared/reference/reference-problems.md, section 1 (the published
-//! `idaRoberts_dns.out` of SUNDIALS v7.5.0, and a solution computed with IDA and Radau at
-//! rtol 1e-12 that agree to at least 10 digits).
+//! Reference data: reference-problems §1 (docs/reference-problems.md): the published
+//! `idaRoberts_dns.out` of SUNDIALS v7.5.0 (\[idaRoberts_dns]), and a solution computed with IDA
+//! and Radau at rtol 1e-12 that agree to at least 10 digits.
 
 mod common;
 
@@ -21,7 +21,7 @@ const TIMES: [f64; 12] = [
     0.4, 4.0, 40.0, 400.0, 4e3, 4e4, 4e5, 4e6, 4e7, 4e8, 4e9, 4e10,
 ];
 
-/// High-accuracy (y1, y2, y3) at each of `TIMES` (reference-problems.md section 1).
+/// High-accuracy (y1, y2, y3) at each of `TIMES` (reference-problems §1).
 const EXACT: [[f64; 3]; 12] = [
     [9.851721138610e-01, 3.386395378975e-05, 1.479402218521e-02],
     [9.055186785864e-01, 2.240475687585e-05, 9.445891665672e-02],
@@ -38,7 +38,7 @@ const EXACT: [[f64; 3]; 12] = [
 ];
 
 /// SUNDIALS' published (y1, y2, y3) of `idaRoberts_dns.out` at the first seven output times
-/// (0.4 to 4e5), printed to five digits (reference-problems.md section 1).
+/// (0.4 to 4e5), printed to five digits (reference-problems §1).
 const PUBLISHED: [[f64; 3]; 7] = [
     [9.8517e-01, 3.3864e-05, 1.4794e-02],
     [9.0553e-01, 2.2406e-05, 9.4452e-02],

@@ -1,4 +1,4 @@
-//! Pinned integrator work (STYLE.md §16): the step, residual/right-hand-side, Jacobian and
+//! Pinned integrator work (snapshots of the solver statistics): the step, residual/right-hand-side, Jacobian and
 //! failure counts of the reference models with the settings of their model files. A change
 //! that makes SUNDIALS work harder (or less hard) on these shows up here in review; when a change
 //! alters them on purpose, update the numbers in the same commit and say why.

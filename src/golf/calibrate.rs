@@ -19,7 +19,7 @@
 //!
 //! # The spin decay is held at Smits & Smith's law
 //! By default only the five C_D and C_L coefficients are fitted; `k_decay` is held at
-//! [`K_DECAY_SMITS_SMITH`], the one measured decay law the reference notes give. Carry, apex and
+//! [`K_DECAY_SMITS_SMITH`], the one measured decay law of golf-data §6. Carry, apex and
 //! landing angle barely constrain it: freed ([`FitSettings::free_decay`]), the fit runs it to its
 //! lower bound 0 (no spin decay at all, unphysical) and gains less than 1 in the objective, i.e.
 //! less than one standard deviation, while C_L's exponent absorbs the difference. See
@@ -113,7 +113,7 @@ pub const K_DECAY: usize = 5;
 /// 0.0004 rpm/s per mph per rpm is decay = (0.0004 / 0.44704 m/s) V = 8.9477e-4 /m · V
 /// (1 mph = 0.44704 m/s exactly), and `decay = k_decay V/d` with the USGA diameter d = 42.67 mm
 /// gives k_decay = 8.9477e-4 · 0.04267 = 3.818e-5 (models/library/aero.toml,
-/// `GolfBallSmitsSmith1994`; the reference notes, section 5.4).
+/// `GolfBallSmitsSmith1994`; golf-data §6).
 pub const K_DECAY_SMITS_SMITH: f64 = 3.818e-5;
 
 /// The start of the fit: Smits & Smith (1994) linearised at Re = 1.5e5, the fit-free values the

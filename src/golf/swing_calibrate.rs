@@ -3,7 +3,7 @@
 //! McNally & McPhee (2018) publish the optimal generator timings (Table 1) and the outcome of
 //! that swing (section 3): impact at t = 0.968 s, clubhead 164 km/h at impact, a ≈ 3:1 tempo,
 //! the ball teed far forward and as high as a 4 in (101.6 mm) tee allows. They do not publish
-//! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (notes 1.2,
+//! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (golf-data §2.5,
 //! 10). This module fits those \[P] values ([`PARAMETERS`]) so that the golfer, swung with the
 //! paper's Table-1 timings held **fixed**, reproduces the paper's outcome.
 //!
@@ -40,13 +40,13 @@ use serde::Serialize;
 
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 
-/// The paper's clubhead speed at impact: 164 km/h (seed section 3), m/s.
+/// The paper's clubhead speed at impact: 164 km/h (\[McNally2018] §3), m/s.
 pub const TARGET_IMPACT_SPEED_MPS: f64 = 164.0 / 3.6;
-/// The paper's impact time from address, s (seed section 3).
+/// The paper's impact time from address, s (\[McNally2018] §3).
 pub const TARGET_IMPACT_TIME_S: f64 = 0.968;
-/// The paper's tempo, backswing : downswing (seed section 2.2, "a realistic 3:1 tempo").
+/// The paper's tempo, backswing : downswing (\[McNally2018] §2.2, "a realistic 3:1 tempo").
 pub const TARGET_TEMPO: f64 = 3.0;
-/// Highest reach of a 4 in tee, m (seed section 2.3: 101.6 mm).
+/// Highest reach of a 4 in tee, m (\[McNally2018] §2.3: 101.6 mm).
 pub const TEE_REACH_M: f64 = 0.1016;
 
 /// Stop time of every calibration swing, s (as `fairway swing`: past the paper's impact).
@@ -89,15 +89,15 @@ pub const N_PARAMS: usize = 10;
 
 /// The fitted \[P] parameters, in the order of every value array of this module. Ranges (the
 /// reasoning is in docs/golf-model.md, "Calibration against the paper's swing"):
-/// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength (notes 1.2:
+/// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength (golf-data §2.5:
 ///   shoulder horizontal adduction 80-120, arm rotation 40-60, two wrists about 40, widened by
 ///   about a third both ways for a strong elite golfer or a weak one);
-/// - `wmax_*` (rad/s): ω_max must exceed an elite swing's peak joint speed (notes 1.2: lead arm
+/// - `wmax_*` (rad/s): ω_max must exceed an elite swing's peak joint speed (golf-data §2.5: lead arm
 ///   15-18, wrist release 25-35 rad/s) or the generator gives no torque near impact; ranges from
 ///   about 1.4 to 3 times those peaks: shoulder and arm 25-55, wrist 45-100;
-/// - `Gamma` 3-4: between the seed's Figure-2 example (3) and Hill's a/F₀ = 0.25 (4), notes 1.2;
+/// - `Gamma` 3-4: between the Figure 2 example of \[McNally2018] (3) and Hill's a/F₀ = 0.25 (4), golf-data §2.5;
 /// - `tau_act` 20-60 ms: around the verified τ_deact = 40 ms;
-/// - `spine_tilt` 32-45°: forward bend at a driver address (notes 10 item 6 propose 40°);
+/// - `spine_tilt` 32-45°: forward bend at a driver address (golf-data §9 proposes 40°);
 /// - `z_face_address` 20-40 mm: a driver soled behind the ball (its face centre about 30 mm
 ///   above the sole), grounded or hovered by a centimetre. (The face's toe and progression
 ///   offsets put the actual address height about 39 mm higher.)
@@ -154,7 +154,7 @@ pub const PARAMETERS: [SwingParam; N_PARAMS] = [
     },
 ];
 
-/// The start of the fit: the golfer file's values before this calibration (notes 1.2 and 10:
+/// The start of the fit: the golfer file's values before this calibration (golf-data §2.5 and §9:
 /// T_s 100, arm 50, wrist 40 N m; ω_max 40, 40, 60 rad/s; Γ 3; τ_act 40 ms; spine tilt 40°;
 /// face centre 30 mm above the ground at address), so `fairway fit-swing` reproduces the
 /// committed values from where they were proposed.

@@ -172,7 +172,7 @@ pub struct SwingFile {
     pub variables: Vec<Bounded>,
 }
 
-/// On and off time of one torque generator, s (seed eq. 1: `t` counts from `on`, `t'` from
+/// On and off time of one torque generator, s (\[McNally2018] eq. 1: `t` counts from `on`, `t'` from
 /// `off`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Switching {
@@ -194,7 +194,7 @@ pub struct JointTiming {
 /// Every generator timing of a swing plus `r` and `h_p`: what the golfer model needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwingTimings {
-    /// Shoulder torque ratio (seed eqs. 2-3), dimensionless.
+    /// Shoulder torque ratio (\[McNally2018] eqs. 2-3), dimensionless.
     pub r: f64,
     /// Pelvis height / standing height, dimensionless.
     pub h_p: f64,
@@ -428,7 +428,7 @@ mod tests {
     #[test]
     fn derived_timings_follow_the_papers_assumptions() {
         let t = table1().timings(0.040).unwrap();
-        // golf-model.md 9.1: TS_on,down = 0.619 + 0.040 = 0.659 s, P_on,down = 0.728 s.
+        // golf-data §8.1: TS_on,down = 0.619 + 0.040 = 0.659 s, P_on,down = 0.728 s.
         assert!((t.torso_shoulder.down.on - 0.659).abs() < 1e-12);
         assert!((t.pelvis.down.on - 0.728).abs() < 1e-12);
         assert_eq!(t.pelvis.back.on, 0.0);

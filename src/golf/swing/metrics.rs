@@ -6,9 +6,9 @@
 //!   of the torso's rotation about the vertical, pelvis angle + torso angle (both positive
 //!   towards the target), searched before the peak clubhead speed;
 //! - **lowest point**: the minimum height of the face centre after the top (the paper's impact
-//!   happens near it, with the ball teed up: seed section 2.3);
+//!   happens near it, with the ball teed up: \[McNally2018] §2.3);
 //! - **backswing** = address (t = 0) to the top, **downswing** = top to the lowest point,
-//!   **tempo** = backswing / downswing (the paper's "3:1 tempo", seed 2.2);
+//!   **tempo** = backswing / downswing (the paper's "3:1 tempo", \[McNally2018] §2.2);
 //! - **X-factor at the top**: the torso angle relative to the pelvis there, magnitude;
 //! - **energy-balance error**: the largest |W(t) − (E(t) − E(0))| over the run, relative to the
 //!   largest |E(t) − E(0)|, with W the work of every joint torque (generators and passive) and
