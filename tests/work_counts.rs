@@ -1,5 +1,5 @@
-//! Pinned integrator work (snapshots of the solver statistics): the step, residual/right-hand-side, Jacobian and
-//! failure counts of the reference models with the settings of their model files. A change
+//! Pinned integrator work: the step, residual/right-hand-side, Jacobian and failure counts of
+//! the reference models with the settings of their model files. A change
 //! that makes SUNDIALS work harder (or less hard) on these shows up here in review; when a change
 //! alters them on purpose, update the numbers in the same commit and say why.
 //!

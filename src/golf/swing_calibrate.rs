@@ -3,9 +3,9 @@
 //! McNally & McPhee (2018) publish the optimal generator timings (Table 1) and the outcome of
 //! that swing (section 3): impact at t = 0.968 s, clubhead 164 km/h at impact, a ≈ 3:1 tempo,
 //! the ball teed far forward and as high as a 4 in (101.6 mm) tee allows. They do not publish
-//! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (golf-data §2.5,
-//! 10). This module fits those \[P] values ([`PARAMETERS`]) so that the golfer, swung with the
-//! paper's Table-1 timings held **fixed**, reproduces the paper's outcome.
+//! the shoulder, arm and wrist generator constants, Γ, τ_act or the address posture (golf-data
+//! §2.5, §9). This module fits those \[P] values ([`PARAMETERS`]) so that the golfer, swung with
+//! the paper's Table-1 timings held **fixed**, reproduces the paper's outcome.
 //!
 //! # Impact
 //! The model has no ball. Its impact is defined as the first instant **after the clubhead's
@@ -89,13 +89,14 @@ pub const N_PARAMS: usize = 10;
 
 /// The fitted \[P] parameters, in the order of every value array of this module. Ranges (the
 /// reasoning is in docs/golf-model.md, "Calibration against the paper's swing"):
-/// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength (golf-data §2.5:
-///   shoulder horizontal adduction 80-120, arm rotation 40-60, two wrists about 40, widened by
-///   about a third both ways for a strong elite golfer or a weak one);
-/// - `wmax_*` (rad/s): ω_max must exceed an elite swing's peak joint speed (golf-data §2.5: lead arm
-///   15-18, wrist release 25-35 rad/s) or the generator gives no torque near impact; ranges from
-///   about 1.4 to 3 times those peaks: shoulder and arm 25-55, wrist 45-100;
-/// - `Gamma` 3-4: between the Figure 2 example of \[McNally2018] (3) and Hill's a/F₀ = 0.25 (4), golf-data §2.5;
+/// - `T_s` 60-140 N m, `Tm_arm` 30-80 N m, `Tm_wrist` 25-60 N m: isometric strength
+///   (golf-data §2.5: shoulder horizontal adduction 80-120, arm rotation 40-60, two wrists about
+///   40, widened by about a third both ways for a strong elite golfer or a weak one);
+/// - `wmax_*` (rad/s): ω_max must exceed an elite swing's peak joint speed (golf-data §2.5:
+///   lead arm 15-18, wrist release 25-35 rad/s) or the generator gives no torque near impact;
+///   ranges from about 1.4 to 3 times those peaks: shoulder and arm 25-55, wrist 45-100;
+/// - `Gamma` 3-4: between the Figure 2 example of \[McNally2018] (3) and Hill's a/F₀ = 0.25 (4),
+///   golf-data §2.5;
 /// - `tau_act` 20-60 ms: around the verified τ_deact = 40 ms;
 /// - `spine_tilt` 32-45°: forward bend at a driver address (golf-data §9 proposes 40°);
 /// - `z_face_address` 20-40 mm: a driver soled behind the ball (its face centre about 30 mm

@@ -172,8 +172,8 @@ pub struct SwingFile {
     pub variables: Vec<Bounded>,
 }
 
-/// On and off time of one torque generator, s (\[McNally2018] eq. 1: `t` counts from `on`, `t'` from
-/// `off`).
+/// On and off time of one torque generator, s (\[McNally2018] eq. 1: `t` counts from `on`, `t'`
+/// from `off`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Switching {
     /// Activation time, s.
