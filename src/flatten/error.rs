@@ -91,6 +91,24 @@ pub enum FlattenError {
         /// Its flat name.
         name: String,
     },
+    /// A modification of a parameter declared `final`.
+    #[error("{loc}: parameter `{name}` is final (declared at {declared}): its value is derived and cannot be changed")]
+    FinalModified {
+        /// Where the modification is written.
+        loc: Location,
+        /// The parameter's flat name.
+        name: String,
+        /// Where the parameter is declared.
+        declared: Location,
+    },
+    /// A `final` parameter without a value (nothing could ever give it one).
+    #[error("{loc}: parameter `{name}` is final but has no value")]
+    FinalWithoutValue {
+        /// Where it is declared.
+        loc: Location,
+        /// Its flat name.
+        name: String,
+    },
     /// Parameters whose values depend on each other.
     #[error("{loc}: parameter values depend on each other: {}", .names.join(" -> "))]
     ParameterCycle {

@@ -45,6 +45,9 @@ pub struct Declared {
     pub value: Option<PendingValue>,
     /// Fixed flag (variables only).
     pub fixed: Option<bool>,
+    /// Whether the value is final (parameters only): declared `final`, so no modification
+    /// reached it and run-time overrides must refuse it.
+    pub is_final: bool,
     /// Description.
     pub description: String,
     /// Connector role (variables only).
@@ -198,8 +201,22 @@ impl Builder<'_> {
             })
         };
         for p in &def.parameters {
-            let value = find(&param_mods, &p.name).or_else(|| own(&p.value));
-            let d = declared(
+            let modified = param_mods.iter().find(|m| m.name == p.name);
+            if let (true, Some(m)) = (p.is_final, modified) {
+                return Err(FlattenError::FinalModified {
+                    loc: m.loc.clone(),
+                    name: format!("{}{}", scope.prefix, p.name),
+                    declared: p.loc.clone(),
+                });
+            }
+            if p.is_final && p.value.is_none() {
+                return Err(FlattenError::FinalWithoutValue {
+                    loc: p.loc.clone(),
+                    name: format!("{}{}", scope.prefix, p.name),
+                });
+            }
+            let value = modified.map(|m| m.value.clone()).or_else(|| own(&p.value));
+            let mut d = declared(
                 scope,
                 &p.name,
                 &p.unit,
@@ -209,6 +226,7 @@ impl Builder<'_> {
                 VarRole::Internal,
                 &p.loc,
             )?;
+            d.is_final = p.is_final;
             let k = self.out.params.len() as u32;
             self.out.names.insert(d.name.clone(), Entity::Param(k));
             self.out.params.push(d);
@@ -374,6 +392,7 @@ fn declared(
         dim,
         value,
         fixed,
+        is_final: false,
         description: description.to_string(),
         role,
         loc: loc.clone(),

@@ -62,6 +62,9 @@ pub struct FlatParam {
     pub dim: Dimension,
     /// Value as an expression of other parameters (a constant in the common case).
     pub value: ExprId,
+    /// Declared `final` (derived from other parameters): no modification changed it, and a
+    /// run-time override (`--set`, a swing file) must refuse it. See [`FlatModel::is_final`].
+    pub is_final: bool,
     /// Description.
     pub description: String,
     /// Where it is declared.
@@ -155,6 +158,22 @@ pub struct FlatModel {
     pub equations: Vec<FlatEquation>,
     /// Events.
     pub events: Vec<FlatEvent>,
+}
+
+impl FlatModel {
+    /// Whether parameter `k` (`Symbol::Param(k)`, `params[k]`) is final, i.e. derived from other
+    /// parameters and not to be overridden at run time; `false` for an index out of range.
+    pub fn is_final(&self, k: usize) -> bool {
+        self.params.get(k).is_some_and(|p| p.is_final)
+    }
+
+    /// The final parameters' flat names, in parameter order.
+    pub fn final_params(&self) -> impl Iterator<Item = &str> {
+        self.params
+            .iter()
+            .filter(|p| p.is_final)
+            .map(|p| p.name.as_str())
+    }
 }
 
 /// Flattens component type `root` of `library`.

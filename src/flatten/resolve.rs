@@ -185,6 +185,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             unit: p.unit.clone(),
             dim: p.dim,
             value,
+            is_final: p.is_final,
             description: p.description.clone(),
             loc: p.loc.clone(),
         });

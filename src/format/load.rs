@@ -290,9 +290,8 @@ fn value_at(
 fn variable(
     source: &Arc<SourceFile>,
     name: &Spanned<String>,
-    v: &Spanned<VariableSchema>,
+    s: &VariableSchema,
 ) -> Result<VarDecl, FormatError> {
-    let s = v.get_ref();
     Ok(VarDecl {
         name: name.get_ref().clone(),
         unit: s.unit.get_ref().clone(),
@@ -324,9 +323,8 @@ fn sorted_by_position<K: Ord, V>(map: &BTreeMap<Spanned<K>, V>) -> Vec<(&Spanned
 fn connector_def(
     source: &Arc<SourceFile>,
     name: &Spanned<String>,
-    c: &Spanned<ConnectorSchema>,
+    s: &ConnectorSchema,
 ) -> Result<ConnectorDef, FormatError> {
-    let s = c.get_ref();
     Ok(ConnectorDef {
         name: name.get_ref().clone(),
         description: s.description.clone(),
@@ -395,16 +393,16 @@ fn collect_modification(
 fn component_def(
     source: &Arc<SourceFile>,
     name: &Spanned<String>,
-    c: &Spanned<ComponentSchema>,
+    s: &ComponentSchema,
 ) -> Result<ComponentDef, FormatError> {
-    let s = c.get_ref();
     let mut parameters = Vec::new();
     for (pname, p) in sorted_by_position(&s.parameters) {
-        let ps = p.get_ref();
+        let ps = p;
         parameters.push(ParamDecl {
             name: pname.get_ref().clone(),
             unit: ps.unit.get_ref().clone(),
             value: ps.value.as_ref().map(|v| value(source, v)).transpose()?,
+            is_final: ps.is_final,
             description: ps.description.clone(),
             loc: Location::in_file(source, pname.span().start),
         });
@@ -419,7 +417,7 @@ fn component_def(
         .collect();
     let mut components = Vec::new();
     for (cname, sub) in sorted_by_position(&s.components) {
-        let ss = sub.get_ref();
+        let ss = sub;
         components.push(SubComponent {
             name: cname.get_ref().clone(),
             type_name: located(source, &ss.type_name),

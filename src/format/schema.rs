@@ -8,8 +8,10 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use toml::Spanned;
 
-/// Map from a spanned name to a spanned table.
-pub type Named<T> = BTreeMap<Spanned<String>, Spanned<T>>;
+/// Map from a spanned name to a table. The table itself is not `Spanned`: TOML gives no span
+/// for a table written with dotted keys (`arm.type = "Body"`), and errors point at keys and
+/// values, which keep theirs, so every way TOML has of writing a table is accepted.
+pub type Named<T> = BTreeMap<Spanned<String>, T>;
 
 /// A whole model file.
 #[derive(Debug, Deserialize)]
@@ -100,6 +102,11 @@ pub struct ParameterSchema {
     /// What it means.
     #[serde(default)]
     pub description: String,
+    /// `final = true`: the value cannot be changed where the component is used (Modelica's
+    /// `final`), for parameters derived from others. Last, so that the list of allowed keys in
+    /// an unknown-key error reads `unit`, `value`, `description` first.
+    #[serde(default, rename = "final")]
+    pub is_final: bool,
 }
 
 /// `[component.NAME]`.

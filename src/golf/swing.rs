@@ -92,8 +92,9 @@ pub enum SwingError {
     },
 }
 
-/// Joint names of the golfer model, proximal to distal (the `j_*` revolutes, `g_*_back`,
-/// `g_*_down` generators and `p_*` passive torques of models/golf/golfer.toml).
+/// Joint names of the golfer model, proximal to distal (the `j_*` revolutes and the `drive_*`
+/// joint drives of models/golf/golfer.toml, each with its `back` and `down` generators and its
+/// `passive` torque).
 pub const JOINTS: [&str; 6] = ["pelvis", "torso", "sh_h", "sh_v", "arm", "wrist"];
 
 /// The CSV columns of `fairway swing`: (header, flat variable name).
@@ -107,11 +108,11 @@ pub fn csv_columns() -> Vec<(String, String)> {
     }
     for j in JOINTS {
         for phase in ["back", "down"] {
-            c.push((format!("tau_{j}_{phase}"), format!("g_{j}_{phase}.tau")));
+            c.push((format!("tau_{j}_{phase}"), format!("drive_{j}.{phase}.tau")));
         }
     }
     for j in JOINTS {
-        c.push((format!("tau_passive_{j}"), format!("p_{j}.tau")));
+        c.push((format!("tau_passive_{j}"), format!("drive_{j}.passive.tau")));
     }
     for a in ["x", "y", "z"] {
         c.push((format!("grip_{a}"), format!("grip_pos.r_{a}")));

@@ -45,6 +45,11 @@ pub struct ParamDecl {
     pub unit: String,
     /// Default value, if any (a parameter without one must be given by the user of the component).
     pub value: Option<Value>,
+    /// Whether the value is final (Modelica's `final`): no modification of an enclosing
+    /// component may change it, and the flat model marks it so that run-time overrides refuse
+    /// it too. Used for parameters derived from others (`T_v = r*T_h`), whose value setting
+    /// directly would contradict the relation they stand for.
+    pub is_final: bool,
     /// What it means.
     pub description: String,
     /// Where it is declared.
@@ -201,6 +206,7 @@ impl ComponentDef {
             name: name.to_string(),
             unit: unit.to_string(),
             value: Some(Value::Text(Text::builtin(value, &self.name))),
+            is_final: false,
             description: description.to_string(),
             loc: Location::builtin(&self.name),
         });

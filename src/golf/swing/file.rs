@@ -209,16 +209,16 @@ pub struct SwingTimings {
 
 impl SwingTimings {
     /// The timings as `(golfer parameter name, value)` pairs: `r`, `h_p` and
-    /// `{P,TS,A,W}_{on,off}_{back,down}` (the top-level parameters of the `Golfer` model).
+    /// `{P,TS,A,W}_{on,off}_{back,down}` (the top-level parameters of the `Golfer` model),
+    /// except `P_on_down` and `TS_on_down`: the golfer derives those from the backswing
+    /// switch-offs and its own `tau_deact` (assumption 3 of the module doc), so they are `final`
+    /// there and cannot be set.
     pub fn assignments(&self) -> Vec<(&'static str, f64)> {
         let mut out = vec![("r", self.r), ("h_p", self.h_p)];
         for (names, j) in [
+            (["P_on_back", "P_off_back", "", "P_off_down"], &self.pelvis),
             (
-                ["P_on_back", "P_off_back", "P_on_down", "P_off_down"],
-                &self.pelvis,
-            ),
-            (
-                ["TS_on_back", "TS_off_back", "TS_on_down", "TS_off_down"],
+                ["TS_on_back", "TS_off_back", "", "TS_off_down"],
                 &self.torso_shoulder,
             ),
             (
@@ -230,10 +230,13 @@ impl SwingTimings {
                 &self.wrist,
             ),
         ] {
-            out.push((names[0], j.back.on));
-            out.push((names[1], j.back.off));
-            out.push((names[2], j.down.on));
-            out.push((names[3], j.down.off));
+            let values = [j.back.on, j.back.off, j.down.on, j.down.off];
+            out.extend(
+                names
+                    .into_iter()
+                    .zip(values)
+                    .filter(|(name, _)| !name.is_empty()),
+            );
         }
         out
     }
@@ -436,8 +439,12 @@ mod tests {
         assert_eq!(t.wrist.back.on, 0.252);
         assert_eq!(t.arm.down.on, 0.888);
         let a = t.assignments();
-        assert_eq!(a.len(), 18);
+        // 18 timings and ratios, less the two downswing onsets the golfer derives itself.
+        assert_eq!(a.len(), 16);
         assert!(a.contains(&("W_on_down", 0.899)));
+        assert!(!a
+            .iter()
+            .any(|(n, _)| *n == "P_on_down" || *n == "TS_on_down"));
     }
 
     #[test]
