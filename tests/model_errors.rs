@@ -100,6 +100,16 @@ const CASES: &[Case] = &[
         says: &["depend on each other", "a -> b -> a"],
     },
     Case {
+        file: "final_modified.toml",
+        line: 13,
+        on_line: "T_v = \"60 N*m\"",
+        says: &[
+            "parameter `split.T_v` is final",
+            "final_modified.toml:9:",
+            "cannot be changed",
+        ],
+    },
+    Case {
         file: "reinit_not_state.toml",
         line: 11,
         on_line: "[[component.Ball.events]]",

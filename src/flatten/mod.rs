@@ -195,3 +195,51 @@ pub fn flatten_with(
     let decls = instantiate::declare(library, root, root_loc, redeclare)?;
     resolve::resolve(decls)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ComponentDef;
+
+    /// A split whose derived torques are final, inside a model that sets its free parameter.
+    fn library(modify_final: bool) -> Library {
+        let mut lib = Library::default();
+        lib.add_component(
+            ComponentDef::new("Split", "shoulder split")
+                .parameter("T_s", "N*m", "100 N*m", "total")
+                .parameter("r", "1", "0.856", "ratio")
+                .final_parameter("T_h", "N*m", "sqrt(T_s^2/(1 + r^2))", "eq. (3)")
+                .final_parameter("T_v", "N*m", "r*T_h", "eq. (2)"),
+        );
+        let set = if modify_final { "T_h" } else { "r" };
+        lib.add_component(
+            ComponentDef::new("Top", "uses the split")
+                .component("split", "Split", &[(set, "0.9")])
+                .variable("x", "N*m*s", Some("0"), "integrated torque")
+                .equation("der(x) = split.T_v"),
+        );
+        lib
+    }
+
+    #[test]
+    fn the_flat_model_records_final_parameters() {
+        let flat = flatten(&library(false), "Top", &Location::builtin("test")).expect("flattens");
+        let finals: Vec<&str> = flat.final_params().collect();
+        assert_eq!(finals, ["split.T_h", "split.T_v"]);
+        let k = |name: &str| flat.params.iter().position(|p| p.name == name).expect(name);
+        assert!(flat.is_final(k("split.T_v")));
+        assert!(
+            !flat.is_final(k("split.r")),
+            "a modified free parameter is not final"
+        );
+        assert!(!flat.is_final(flat.params.len()), "out of range");
+    }
+
+    #[test]
+    fn a_modification_of_a_final_parameter_is_an_error() {
+        let e = flatten(&library(true), "Top", &Location::builtin("test"))
+            .expect_err("T_h is final")
+            .to_string();
+        assert!(e.contains("parameter `split.T_h` is final"), "{e}");
+    }
+}

@@ -213,6 +213,16 @@ impl ComponentDef {
         self
     }
 
+    /// Adds a `final` parameter (derived from others, never modified; see
+    /// [`ParamDecl::is_final`]) with its value written as text (`"r*T_h"`).
+    pub fn final_parameter(self, name: &str, unit: &str, value: &str, description: &str) -> Self {
+        let mut d = self.parameter(name, unit, value, description);
+        if let Some(p) = d.parameters.last_mut() {
+            p.is_final = true;
+        }
+        d
+    }
+
     /// Adds a variable with an optional start value written as text.
     pub fn variable(
         mut self,
