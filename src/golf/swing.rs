@@ -4,7 +4,7 @@
 //!
 //! [`SwingModel::new`] compiles the golfer once; [`SwingModel::simulate`] writes a swing's
 //! timings into the parameter vector (`CompiledModel::parameters_with`) and integrates from
-//! address. Files: [`file`] (swing files and the derived timings), [`metrics`] (top of the
+//! address. Files: [`file`](mod@file) (swing files and the derived timings), [`metrics`] (top of the
 //! backswing, tempo, lowest point, energy balance).
 
 pub mod file;

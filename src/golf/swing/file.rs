@@ -19,7 +19,7 @@
 //! 1. torso and shoulder share their timings (`TS`);
 //! 2. the pelvis, torso/shoulder and arm backswing generators switch on at t = 0;
 //! 3. the pelvis and torso/shoulder downswing generators switch on `tau_deact` after their
-//!    backswing generators switch off (`tau_deact` = 40 ms in the paper, refs. [2,5]).
+//!    backswing generators switch off (`tau_deact` = 40 ms in the paper, refs. \[2,5\]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
