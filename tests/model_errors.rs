@@ -230,3 +230,38 @@ fn cli_usage_errors_exit_with_2() {
     assert_usage_error(&["--rtol", "0"], &["--rtol"]);
     assert_usage_error(&["--times", "1,abc"], &["--times"]);
 }
+
+/// `--set` of a `final` parameter (derived from others) is a bad command-line value too, for
+/// `simulate` and `swing` alike: exit 2, and the message names the parameter.
+#[test]
+fn a_set_of_a_final_parameter_exits_with_2_and_names_it() {
+    let golfer = repo_path("models/golf/golfer.toml");
+    let golfer = golfer.to_str().expect("UTF-8 path");
+    for (args, name) in [
+        (
+            vec!["simulate", golfer, "--set", "split.T_h=5"],
+            "split.T_h",
+        ),
+        (vec!["simulate", golfer, "--set", "L_arm=0.6 m"], "L_arm"),
+        (vec!["swing", "--set", "split.T_h=5"], "split.T_h"),
+        (vec!["swing", "--set", "P_on_down=0.7"], "P_on_down"),
+    ] {
+        let out = fairway(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(out.stdout.is_empty(), "{args:?}: printed a result");
+        assert!(
+            stderr.contains(&format!("parameter `{name}`")) && stderr.contains("is final"),
+            "{args:?}: {stderr}"
+        );
+    }
+    // What the final ones are derived from can be set.
+    let out = fairway(&["simulate", golfer, "--set", "T_s=110", "--t-end", "1 ms"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

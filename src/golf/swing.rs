@@ -69,6 +69,15 @@ pub enum SwingError {
     /// A timing or override parameter could not be set.
     #[error(transparent)]
     Parameter(#[from] ParamSetError),
+    /// The golfer model refuses a value the swing file gives it: the parameter is `final` there
+    /// (derived from others), so the swing file cannot drive that golfer.
+    #[error("the swing file gives the golfer's `{name}`, which it cannot take: {source}")]
+    Timing {
+        /// The golfer parameter the swing file sets.
+        name: String,
+        /// Why the golfer refuses it.
+        source: ParamSetError,
+    },
     /// The integrator failed.
     #[error("swing simulation: {0}")]
     Simulate(#[from] SimError),
@@ -240,7 +249,10 @@ impl SwingModel {
                     kind: "parameter",
                     name: name.into(),
                 })?;
-            set.set(k, value)?;
+            set.set(k, value).map_err(|source| SwingError::Timing {
+                name: name.into(),
+                source,
+            })?;
         }
         set.apply(extra)?;
         Ok(set)

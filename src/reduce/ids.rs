@@ -286,9 +286,9 @@ pub struct ParamInfo {
     pub unit: String,
     /// Dimension of the declared unit.
     pub dim: Dimension,
-    /// Whether a caller may override the value. Every parameter is settable today; a `final`
-    /// attribute in the model files will clear it (the flag then comes from the flat model in
-    /// `reduce::layout`), and `sim::ParamSet` refuses to set a parameter without it.
+    /// Whether a caller may override the value: `false` for a parameter declared `final` in
+    /// the model file (`FlatParam::is_final`, copied in `reduce::layout`), which
+    /// `sim::ParamSet` then refuses to set.
     pub settable: bool,
 }
 

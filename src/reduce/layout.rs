@@ -182,8 +182,9 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         .iter()
         .map(|v| flat.vars[v.index()].name.clone())
         .collect();
-    // Hook for Modelica's `final`: once `FlatParam` carries it, `settable: !p.is_final` here is
-    // all it takes (`sim::ParamSet::set` already refuses a parameter that is not settable).
+    // A `final` parameter (derived from others, `FlatParam::is_final`) is not settable:
+    // `sim::ParamSet::set` refuses it, so `--set` and a swing file cannot contradict the
+    // relation it stands for.
     let params: ParamTable = Table::new(
         flat.params
             .iter()
@@ -191,7 +192,7 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
                 let info = ParamInfo {
                     unit: p.unit.clone(),
                     dim: p.dim,
-                    settable: true,
+                    settable: !p.is_final,
                 };
                 (p.name.clone(), info)
             })
