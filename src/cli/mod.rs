@@ -5,6 +5,7 @@ mod check;
 mod fit_aero;
 mod fit_swing;
 mod flight;
+pub mod interrupt;
 mod output;
 mod simulate;
 mod swing;
@@ -140,6 +141,9 @@ fn redeclarations(args: &[String]) -> Result<Vec<fairway::flatten::Redeclare>, F
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = interrupt::install() {
+        eprintln!("warning: {e:#}");
+    }
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
