@@ -5,12 +5,15 @@ use std::path::PathBuf;
 
 use anyhow::anyhow;
 use clap::Args;
-use fairway::golf::flight::{AeroModel, Air, FlightError, FlightModel, Launch, LogProfile};
+use fairway::golf::flight::{
+    AeroModel, Air, FlightError, FlightModel, FlightResult, Launch, LogProfile,
+};
+use fairway::sim::{SimResult, Sink, VarSelection};
 use fairway::units::{quantity_in, Dimension};
 use serde_json::json;
 
-use super::output::{csv, write_atomic};
-use super::Failure;
+use super::output::{CsvSink, Output};
+use super::{emit, outln, Failure};
 
 /// Spacing of the CSV trajectory, s (10 ms: about 700 rows for a drive, smooth enough to plot).
 const CSV_INTERVAL: f64 = 0.01;
@@ -60,9 +63,14 @@ pub struct FlightArgs {
     /// Print the result as JSON (keys carry their units: carry_m, carry_yd, apex_m, ...).
     #[arg(long)]
     json: bool,
-    /// Write the trajectory (every 10 ms, plus apex and landing) to this CSV file.
+    /// Write the trajectory (every 10 ms, plus apex and landing) to this CSV file (`-`:
+    /// standard output, the summary then goes to standard error).
     #[arg(long)]
     output: Option<PathBuf>,
+    /// Variables of the trajectory, comma separated glob patterns on flat names (`ball.r_*`)
+    /// or `all` (the default: a flight is a few hundred rows).
+    #[arg(long, value_delimiter = ',', value_name = "PATTERN,...")]
+    vars: Option<Vec<String>>,
 }
 
 fn usage(msg: String) -> Failure {
@@ -177,16 +185,64 @@ pub fn run(a: &FlightArgs) -> Result<(), Failure> {
     let air = air(a)?;
     let launch = Launch::from_monitor(i.speed, i.angle, i.azimuth, i.spin, i.tilt);
     let model = FlightModel::new(aero).map_err(flight_failure)?;
+    let mut to_stdout = false;
     let r = match &a.output {
         Some(path) => {
+            let selection = match a.vars.as_deref() {
+                None => VarSelection::All,
+                Some([one]) if one.trim() == "all" => VarSelection::All,
+                Some(p) => VarSelection::Patterns(p.iter().map(|s| s.trim().to_string()).collect()),
+            };
+            let columns = model
+                .compiled()
+                .select_vars(&selection)
+                .map_err(|e| usage(format!("--vars: {e}")))?;
             let (r, traj) = model
                 .trajectory(&launch, &air, &model.params(), CSV_INTERVAL)
                 .map_err(flight_failure)?;
-            write_atomic(path, csv(&traj).as_bytes())?;
+            let mut out = Output::create(path)?;
+            to_stdout = out.is_stdout();
+            let cols: Vec<usize> = columns.iter().map(|v| v.index()).collect();
+            replay(&traj, &cols, &mut CsvSink::new(&mut out, None))?;
+            out.commit()?;
             r
         }
         None => model.fly(&launch, &air).map_err(flight_failure)?,
     };
+    let text = report(a, aero, &i, &launch, &air, &r)?;
+    if to_stdout {
+        eprint!("{text}");
+        Ok(())
+    } else {
+        emit(&text)
+    }
+}
+
+/// Writes the columns `cols` of an in-memory result into `sink`.
+fn replay(res: &SimResult, cols: &[usize], sink: &mut dyn Sink) -> Result<(), Failure> {
+    let names: Vec<String> = cols.iter().map(|&j| res.names[j].clone()).collect();
+    sink.begin(&names)?;
+    let mut row = vec![0.0; cols.len()];
+    for (&t, values) in res.times.iter().zip(&res.rows) {
+        for (r, &j) in row.iter_mut().zip(cols) {
+            *r = values[j];
+        }
+        sink.row(t, &row)?;
+    }
+    sink.end()?;
+    Ok(())
+}
+
+/// The text or JSON report of a flight.
+fn report(
+    a: &FlightArgs,
+    aero: AeroModel,
+    i: &Inputs,
+    launch: &Launch,
+    air: &Air,
+    r: &FlightResult,
+) -> Result<String, Failure> {
+    let mut out = String::new();
     if a.json {
         let v = json!({
             "aero": aero.name(),
@@ -216,10 +272,11 @@ pub fn run(a: &FlightArgs) -> Result<(), Failure> {
                 "wind_profile_m": air.log_profile.map(|p| [p.reference_height, p.roughness]),
             },
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!(out, "{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("aero model      {}", aero.name());
-        println!(
+        outln!(out, "aero model      {}", aero.name());
+        outln!(
+            out,
             "carry           {:.2} m ({:.1} yd): {:.2} m along the target line, {:.2} m {}",
             r.carry_m,
             r.carry_yd(),
@@ -227,15 +284,20 @@ pub fn run(a: &FlightArgs) -> Result<(), Failure> {
             r.lateral_m.abs(),
             if r.lateral_m >= 0.0 { "left" } else { "right" }
         );
-        println!(
+        outln!(
+            out,
             "apex            {:.2} m at {:.3} s",
-            r.apex_m, r.apex_time_s
+            r.apex_m,
+            r.apex_time_s
         );
-        println!("flight time     {:.3} s", r.flight_time_s);
-        println!(
+        outln!(out, "flight time     {:.3} s", r.flight_time_s);
+        outln!(
+            out,
             "landing         {:.2} m/s at {:.1} deg below horizontal, {:.0} rpm",
-            r.landing_speed_mps, r.landing_angle_deg, r.landing_spin_rpm
+            r.landing_speed_mps,
+            r.landing_angle_deg,
+            r.landing_spin_rpm
         );
     }
-    Ok(())
+    Ok(out)
 }

@@ -7,6 +7,7 @@ mod fit_swing;
 mod flight;
 pub mod interrupt;
 mod output;
+mod recording;
 mod simulate;
 mod swing;
 

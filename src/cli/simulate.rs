@@ -7,10 +7,14 @@ use clap::Args;
 use fairway::format::SimulationDefaults;
 use fairway::model::Value;
 use fairway::pipeline::{compile_file_with, CompileOptions};
-use fairway::sim::{simulate, CompiledModel, OutputTimes, ParamSet, SimOptions, SolverChoice};
+use fairway::sim::{
+    simulate_into, CompiledModel, Discard, OutputTimes, ParamSet, RunSummary, SimOptions,
+    SolverChoice, VarSelection,
+};
 use fairway::units::{quantity_in, Dimension};
 
-use super::output::{csv, summary, write_atomic};
+use super::output::{is_broken_pipe, summary, CsvSink, Output};
+use super::recording::RecordArgs;
 use super::{emit, loader, model_path, outln, redeclarations, Failure};
 
 /// Arguments of `fairway simulate`. Quantities accept units (`2s`, `10 ms`); a bare number
@@ -53,9 +57,12 @@ pub struct SimulateArgs {
     /// Set a parameter: `--set R.R=100ohm` (repeatable; dependent parameters follow).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
-    /// Write the trajectory to this CSV file (header `time,<variables>`).
+    /// Write the trajectory to this CSV file (header `time,<variables>`), streamed as the run
+    /// goes; `-` writes it to standard output (the summary then goes to standard error).
     #[arg(long)]
     output: Option<PathBuf>,
+    #[command(flatten)]
+    record: RecordArgs,
     /// Print a JSON summary (final values, events, statistics) to stdout.
     #[arg(long)]
     json: bool,
@@ -213,15 +220,43 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     for w in &model.report().warnings {
         eprintln!("warning: {w}");
     }
-    let opts = options(a, &file.simulation)?;
+    let mut opts = options(a, &file.simulation)?;
     let p = overrides(&model, &a.set)?.values();
-    let result = simulate(&model, &p, &opts)?;
-    if let Some(out) = &a.output {
-        write_atomic(out, csv(&result).as_bytes())?;
+    opts.vars = VarSelection::Ids(a.record.select(&model, VarSelection::StatesAndOutputs)?);
+    opts.max_rows = a.record.max_output_rows;
+    opts.allow_nonfinite = a.record.allow_nonfinite;
+    a.record
+        .check_rows(opts.output_rows(), "--interval, --times and --t-end")?;
+    let (result, to_stdout) = match &a.output {
+        Some(path) => {
+            let mut out = Output::create(path)?;
+            let run = simulate_into(&model, &p, &opts, &mut CsvSink::new(&mut out, None));
+            let to_stdout = out.is_stdout();
+            match run {
+                Err(e) if to_stdout && is_broken_pipe(&e) => return Ok(()),
+                Err(e) => return Err(e.into()),
+                Ok(run) => {
+                    out.commit()?;
+                    (run, to_stdout)
+                }
+            }
+        }
+        None => (simulate_into(&model, &p, &opts, &mut Discard)?, false),
+    };
+    let text = report(a, &model, &result)?;
+    if to_stdout {
+        eprint!("{text}");
+        Ok(())
+    } else {
+        emit(&text)
     }
+}
+
+/// The summary: JSON, or a line of counts and the final values.
+fn report(a: &SimulateArgs, model: &CompiledModel, result: &RunSummary) -> Result<String, Failure> {
     let mut out = String::new();
     if a.json {
-        let s = serde_json::to_string_pretty(&summary(&model, &result))
+        let s = serde_json::to_string_pretty(&summary(model, result))
             .context("cannot print the summary")?;
         outln!(out, "{s}");
     } else {
@@ -230,16 +265,14 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events",
             model.name(),
             result.solver,
-            result.times.last().copied().unwrap_or(opts.t_start),
+            result.t_final,
             result.stats.steps,
             result.stats.residual_evals,
             result.events.len()
         );
-        if let Some(row) = result.rows.last() {
-            for (n, v) in result.names.iter().zip(row) {
-                outln!(out, "  {n} = {v}");
-            }
+        for (n, v) in result.all_names.iter().zip(&result.final_values) {
+            outln!(out, "  {n} = {v}");
         }
     }
-    emit(&out)
+    Ok(out)
 }

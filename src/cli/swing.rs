@@ -5,11 +5,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use fairway::golf::swing::{self, csv_columns, Swing, SwingFile, SwingModel};
+use fairway::golf::swing::{self, csv_columns, SwingFile, SwingModel};
+use fairway::sim::{Discard, VarSelection};
 use fairway::units::{quantity_in, Dimension};
 use serde_json::json;
 
-use super::output::write_atomic;
+use super::output::{is_broken_pipe, CsvSink, Output};
+use super::recording::RecordArgs;
 use super::simulate::overrides;
 use super::{emit, outln, Failure};
 
@@ -39,10 +41,13 @@ pub struct SwingArgs {
     /// after the swing file's timings; dependent parameters follow).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
-    /// Write the trajectory (joint angles and rates, torques, grip, clubhead, face normal,
-    /// every 1 ms) to this CSV file.
+    /// Write the trajectory to this CSV file, streamed as the run goes (`-`: standard output,
+    /// the summary then goes to standard error). Columns: `--vars`, by default joint angles and
+    /// rates, torques, grip, clubhead, face normal (named as in the CSV header); every 1 ms.
     #[arg(long)]
     output: Option<PathBuf>,
+    #[command(flatten)]
+    record: RecordArgs,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -61,12 +66,43 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
         Some(p) => SwingFile::read(p)?,
         None => swing::table1()?,
     };
+    // The metrics keep six series in memory whether or not a file is written.
+    let rows = SwingModel::output_rows(t_end, INTERVAL)?;
+    a.record.check_rows(rows, "--t-end (one row per ms)")?;
     let model = SwingModel::new(a.golfer.as_deref(), a.club.as_deref())?;
     let extra = overrides(model.compiled(), &a.set)?;
-    let s = model.simulate(&file, t_end, INTERVAL, &extra)?;
-    if let Some(out) = &a.output {
-        write_atomic(out, csv(&s)?.as_bytes())?;
-    }
+    let limits = (a.record.max_output_rows, a.record.allow_nonfinite);
+    let (s, to_stdout) = match &a.output {
+        Some(path) => {
+            let (columns, headers) = columns(a, &model)?;
+            let mut out = Output::create(path)?;
+            let mut sink = CsvSink::new(&mut out, headers);
+            let run = model.simulate_into(
+                &file,
+                (t_end, INTERVAL),
+                &extra,
+                &columns,
+                limits,
+                &mut sink,
+            );
+            let to_stdout = out.is_stdout();
+            match run {
+                Err(swing::SwingError::Simulate(e)) if to_stdout && is_broken_pipe(&e) => {
+                    return Ok(())
+                }
+                Err(e) => return Err(e.into()),
+                Ok(s) => {
+                    out.commit()?;
+                    (s, to_stdout)
+                }
+            }
+        }
+        None => {
+            let s =
+                model.simulate_into(&file, (t_end, INTERVAL), &extra, &[], limits, &mut Discard)?;
+            (s, false)
+        }
+    };
     let mut out = String::new();
     let m = &s.metrics;
     if a.json {
@@ -75,8 +111,8 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
             "t_end_s": t_end,
             "metrics": m,
             "peak_speed_kmh": m.peak_speed_mps * 3.6,
-            "solver": s.result.solver,
-            "steps": s.result.stats.steps,
+            "solver": s.run.solver,
+            "steps": s.run.stats.steps,
         }))
         .context("cannot print the summary")?;
         outln!(out, "{text}");
@@ -116,33 +152,31 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
             m.energy_change_j
         );
     }
-    emit(&out)
+    if to_stdout {
+        eprint!("{out}");
+        Ok(())
+    } else {
+        emit(&out)
+    }
 }
 
-/// The trajectory as CSV: `time` and the columns of [`csv_columns`].
-fn csv(s: &Swing) -> Result<String, Failure> {
+/// The CSV columns: `--vars` (headers: the flat names), or [`csv_columns`] (its headers).
+fn columns(
+    a: &SwingArgs,
+    model: &SwingModel,
+) -> Result<(Vec<fairway::sim::FlatVarId>, Option<Vec<String>>), Failure> {
+    if a.record.vars.is_some() {
+        return Ok((a.record.select(model.compiled(), VarSelection::All)?, None));
+    }
     let cols = csv_columns();
-    let idx = cols
+    let ids = cols
         .iter()
         .map(|(_, var)| {
-            s.result
-                .column(var)
-                .ok_or_else(|| Failure::Run(anyhow!("no variable `{var}` in the result")))
+            model
+                .compiled()
+                .var_id(var)
+                .ok_or_else(|| Failure::Run(anyhow!("no variable `{var}` in the golfer model")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut text = String::with_capacity(s.result.rows.len() * (cols.len() + 1) * 12);
-    text.push_str("time");
-    for (h, _) in &cols {
-        text.push(',');
-        text.push_str(h);
-    }
-    text.push('\n');
-    for (t, row) in s.result.times.iter().zip(&s.result.rows) {
-        text.push_str(&format!("{t}"));
-        for &j in &idx {
-            text.push_str(&format!(",{}", row[j]));
-        }
-        text.push('\n');
-    }
-    Ok(text)
+    Ok((ids, Some(cols.into_iter().map(|(h, _)| h).collect())))
 }

@@ -54,6 +54,8 @@ pub struct Declared {
     pub role: VarRole,
     /// Where declared.
     pub loc: Location,
+    /// Declared `output = true` (variables only).
+    pub output: bool,
 }
 
 /// A connector instance.
@@ -243,6 +245,10 @@ impl Builder<'_> {
                 VarRole::Internal,
                 &v.loc,
             )?;
+            let d = Declared {
+                output: v.output,
+                ..d
+            };
             self.push_var(d);
         }
         for c in &def.connectors {
@@ -294,6 +300,10 @@ impl Builder<'_> {
                         role,
                         &v.loc,
                     )?;
+                    let d = Declared {
+                        output: v.output,
+                        ..d
+                    };
                     let i = self.push_var(d);
                     match role {
                         VarRole::Flow => inst.flows.push(i),
@@ -396,6 +406,7 @@ fn declared(
         description: description.to_string(),
         role,
         loc: loc.clone(),
+        output: false,
     })
 }
 

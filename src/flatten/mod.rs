@@ -49,6 +49,8 @@ pub struct FlatVar {
     pub role: VarRole,
     /// Where it is declared.
     pub loc: Location,
+    /// Declared `output = true` (recorded by default with the states).
+    pub output: bool,
 }
 
 /// A parameter of the flat model.

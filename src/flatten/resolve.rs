@@ -209,6 +209,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             description: v.description.clone(),
             role: v.role,
             loc: v.loc.clone(),
+            output: v.output,
         });
     }
 

@@ -299,6 +299,7 @@ fn variable(
         fixed: s.fixed,
         description: s.description.clone(),
         loc: Location::in_file(source, name.span().start),
+        output: s.output,
     })
 }
 

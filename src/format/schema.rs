@@ -89,6 +89,9 @@ pub struct VariableSchema {
     /// What it means.
     #[serde(default)]
     pub description: String,
+    /// `output = true`: recorded by default (with the states) on the command line.
+    #[serde(default)]
+    pub output: bool,
 }
 
 /// A parameter declaration.

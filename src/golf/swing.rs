@@ -21,8 +21,8 @@ use crate::flatten::Redeclare;
 use crate::model::Location;
 use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
 use crate::sim::{
-    simulate, CompiledModel, FlatVarId, OutputTimes, ParamSet, ParamSetError, SimError, SimOptions,
-    SimResult,
+    simulate, simulate_into, CompiledModel, FlatVarId, OutputTimes, ParamSet, ParamSetError,
+    RecordError, RunSummary, SimError, SimOptions, SimResult, Sink, VarSelection,
 };
 
 /// Path under which the golfer model is built in (`pipeline::GOLFER`).
@@ -268,29 +268,9 @@ impl SwingModel {
         dt: f64,
         extra: &ParamSet,
     ) -> Result<Swing, SwingError> {
-        if !(t_end.is_finite() && t_end > 0.0) {
-            return Err(SwingError::BadInput {
-                what: format!("stop time must be positive ({t_end} s)"),
-            });
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(SwingError::BadInput {
-                what: format!("output spacing must be positive ({dt} s)"),
-            });
-        }
+        let opts = Self::options(t_end, dt)?;
         let timings = swing.timings(self.tau_deact)?;
         let p = self.overrides(&timings, extra)?.values();
-        let opts = SimOptions {
-            t_end,
-            rtol: RTOL,
-            atol: ATOL,
-            output: OutputTimes::Interval(dt),
-            // The 12 algebraic unknowns are the torn joint accelerations, which follow from the
-            // states; keeping them out of IDA's error test took the Table-1 swing from 12,194 to
-            // 3,786 steps with the same clubhead speed (to 8 digits) and lowest-point time (2e-9 s).
-            algebraic_error_test: false,
-            ..SimOptions::default()
-        };
         let result = simulate(&self.model, &p, &opts)?;
         let col = |name: &str| -> Result<Vec<f64>, SwingError> {
             let j = self.var(name)?;
@@ -318,6 +298,140 @@ impl SwingModel {
             metrics,
             timings,
         })
+    }
+}
+
+impl SwingModel {
+    /// The simulation settings of a swing to `t_end` recorded every `dt` (both s).
+    fn options(t_end: f64, dt: f64) -> Result<SimOptions, SwingError> {
+        if !(t_end.is_finite() && t_end > 0.0) {
+            return Err(SwingError::BadInput {
+                what: format!("stop time must be positive ({t_end} s)"),
+            });
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SwingError::BadInput {
+                what: format!("output spacing must be positive ({dt} s)"),
+            });
+        }
+        Ok(SimOptions {
+            t_end,
+            rtol: RTOL,
+            atol: ATOL,
+            output: OutputTimes::Interval(dt),
+            // The 12 algebraic unknowns are the torn joint accelerations, which follow from the
+            // states; keeping them out of IDA's error test took the Table-1 swing from 12,194 to
+            // 3,786 steps with the same clubhead speed (to 8 digits) and lowest-point time (2e-9 s).
+            algebraic_error_test: false,
+            ..SimOptions::default()
+        })
+    }
+
+    /// How many rows a swing to `t_end` recorded every `dt` makes (without events), to refuse
+    /// a huge request before it runs (see [`SimOptions::output_rows`]).
+    pub fn output_rows(t_end: f64, dt: f64) -> Result<f64, SwingError> {
+        Ok(Self::options(t_end, dt)?.output_rows())
+    }
+
+    /// Like [`simulate`](Self::simulate), but streams the variables `columns` into `sink` as
+    /// the integration goes and keeps in memory only the six series the metrics need, so memory
+    /// does not grow with the number of variables. `max_rows` and `allow_nonfinite` are
+    /// [`SimOptions::max_rows`] and [`SimOptions::allow_nonfinite`].
+    pub fn simulate_into(
+        &self,
+        swing: &SwingFile,
+        (t_end, dt): (f64, f64),
+        extra: &ParamSet,
+        columns: &[FlatVarId],
+        (max_rows, allow_nonfinite): (u64, bool),
+        sink: &mut dyn Sink,
+    ) -> Result<SwingRun, SwingError> {
+        let metric_names = [
+            "j_pelvis.q",
+            "j_torso.q",
+            "head_pos.r_z",
+            "head_vel.speed",
+            "W_joints",
+            "E_mech",
+        ];
+        let mut ids = Vec::with_capacity(metric_names.len() + columns.len());
+        for name in metric_names {
+            ids.push(self.model.var_id(name).ok_or_else(|| SwingError::Missing {
+                kind: "variable",
+                name: name.into(),
+            })?);
+        }
+        ids.extend_from_slice(columns);
+        let opts = SimOptions {
+            vars: VarSelection::Ids(ids),
+            max_rows,
+            allow_nonfinite,
+            ..Self::options(t_end, dt)?
+        };
+        let timings = swing.timings(self.tau_deact)?;
+        let p = self.overrides(&timings, extra)?.values();
+        let mut tee = MetricsTee {
+            inner: sink,
+            series: Default::default(),
+            t: Vec::new(),
+        };
+        let run = simulate_into(&self.model, &p, &opts, &mut tee)?;
+        let [qp, qt, z, v, w, e] = &tee.series;
+        let metrics = analyse(&SwingSeries {
+            t: &tee.t,
+            q_pelvis: qp,
+            q_torso: qt,
+            head_z: z,
+            head_speed: v,
+            work: w,
+            energy: e,
+        })?;
+        Ok(SwingRun {
+            run,
+            metrics,
+            timings,
+        })
+    }
+}
+
+/// A swing streamed by [`SwingModel::simulate_into`]: what it did and its summary.
+#[derive(Clone, Debug)]
+pub struct SwingRun {
+    /// The run (statistics, events, final values of every variable).
+    pub run: RunSummary,
+    /// The summary.
+    pub metrics: SwingMetrics,
+    /// The timings that drove it.
+    pub timings: SwingTimings,
+}
+
+/// Keeps the six metric series (the first six columns) and passes the rest on.
+struct MetricsTee<'s> {
+    inner: &'s mut dyn Sink,
+    series: [Vec<f64>; 6],
+    t: Vec<f64>,
+}
+
+impl Sink for MetricsTee<'_> {
+    fn begin(&mut self, names: &[String]) -> Result<(), RecordError> {
+        self.inner.begin(&names[self.series.len()..])
+    }
+
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), RecordError> {
+        let (metric, rest) = values.split_at(self.series.len());
+        self.t.push(t);
+        for (s, &v) in self.series.iter_mut().zip(metric) {
+            s.push(v);
+        }
+        self.inner.row(t, rest)
+    }
+
+    fn event(&mut self, e: &crate::sim::EventRecord) -> Result<(), RecordError> {
+        self.inner.event(e)
+    }
+
+    fn end(&mut self) -> Result<(), RecordError> {
+        self.inner.end()
     }
 }
 

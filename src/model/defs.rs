@@ -72,6 +72,8 @@ pub struct VarDecl {
     pub description: String,
     /// Where it is declared.
     pub loc: Location,
+    /// Whether it is a declared output (`output = true`): recorded by default with the states.
+    pub output: bool,
 }
 
 /// A connector type: potential variables (equal across a connection) and flow variables (sum to
@@ -238,6 +240,7 @@ impl ComponentDef {
             fixed: None,
             description: description.to_string(),
             loc: Location::builtin(&self.name),
+            output: false,
         });
         self
     }
@@ -327,6 +330,7 @@ impl ConnectorDef {
             fixed: None,
             description: String::new(),
             loc: Location::builtin(&self.name),
+            output: false,
         }
     }
 

@@ -206,6 +206,10 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         ode_rhs: ode.then_some(rhs),
         starts,
         vars: Names::new(flat.vars.iter().map(|v| v.name.clone()).collect()),
+        outputs: (0..flat.vars.len())
+            .filter(|&i| flat.vars[i].output)
+            .map(FlatVarId::from_index)
+            .collect(),
         var_values,
         params,
         param_values: flat.params.iter().map(|p| SlotExpr::new(p.value)).collect(),

@@ -56,6 +56,7 @@ pub struct ReducedSystem {
     pub(super) ode_rhs: Option<Vec<SlotExpr>>,
     pub(super) starts: Vec<SlotExpr>,
     pub(super) vars: Names<FlatVarId>,
+    pub(super) outputs: Vec<FlatVarId>,
     pub(super) var_values: Vec<SlotExpr>,
     pub(super) params: ParamTable,
     pub(super) param_values: Vec<SlotExpr>,
@@ -74,6 +75,8 @@ pub struct SystemTables {
     pub n_states: usize,
     /// Names of the flat variables (what gets recorded).
     pub vars: Names<FlatVarId>,
+    /// The variables declared `output = true`.
+    pub outputs: Vec<FlatVarId>,
     /// The parameters.
     pub params: ParamTable,
     /// What the reduction did.
@@ -168,6 +171,7 @@ impl ReducedSystem {
             slots: self.slots,
             n_states: self.n_states,
             vars: self.vars,
+            outputs: self.outputs,
             params: self.params,
             report: self.report,
         }

@@ -5,6 +5,7 @@ use thiserror::Error;
 use fairway_solver::SolverError;
 
 use super::options::OptionsError;
+use super::record::RecordError;
 
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
@@ -51,5 +52,34 @@ pub enum SimError {
         name: String,
         /// Its value.
         value: f64,
+    },
+    /// The results could not be written.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    /// Events pushed the recorded rows past [`SimOptions::max_rows`](super::SimOptions::max_rows)
+    /// (the output times alone were within it).
+    #[error(
+        "the output reached its limit of {limit} rows at t = {t} s (events add two rows each); \
+         raise the limit, or look for an event that fires far more often than expected"
+    )]
+    RowLimit {
+        /// The limit.
+        limit: u64,
+        /// When it was reached, s.
+        t: f64,
+    },
+    /// A recorded variable became NaN or infinite (and
+    /// [`SimOptions::allow_nonfinite`](super::SimOptions::allow_nonfinite) is off).
+    #[error(
+        "recorded variable `{name}` is {value} at t = {t} s (a result that is not a number); \
+         allow it with --allow-nonfinite to see the trajectory up to there"
+    )]
+    NonFiniteOutput {
+        /// The variable.
+        name: String,
+        /// Its value (NaN or ±inf).
+        value: f64,
+        /// When, s.
+        t: f64,
     },
 }

@@ -1,19 +1,24 @@
 //! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
-//! adapters ([`adapter`]), settings ([`options`]), the event loop ([`run`]) and results
-//! ([`result`]).
+//! adapters ([`adapter`]), settings ([`options`]), the event loop ([`run`]), recording as it goes
+//! ([`record`]) and results ([`result`]).
 
 pub mod adapter;
 pub mod error;
 pub mod model;
 pub mod options;
 pub mod params;
+pub mod record;
 pub mod result;
 pub mod run;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use error::SimError;
 pub use model::{CompiledModel, EventInfo};
-pub use options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
+pub use options::{
+    OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice, VarSelection,
+    DEFAULT_MAX_ROWS,
+};
 pub use params::{ParamSet, ParamSetError};
+pub use record::{Discard, MemorySink, RecordError, RunSummary, Sink};
 pub use result::{EventRecord, SimResult};
-pub use run::simulate;
+pub use run::{simulate, simulate_into};

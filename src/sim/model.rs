@@ -14,6 +14,7 @@ use crate::reduce::{
     EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, StructureReport, Table,
 };
 
+use super::options::{OptionsError, VarSelection};
 use super::params::ParamSet;
 
 /// An event as the simulator needs it (its name is in [`CompiledModel::events`]).
@@ -37,6 +38,7 @@ pub struct CompiledModel {
     slots: Names<SlotId>,
     n_states: usize,
     vars: Names<FlatVarId>,
+    outputs: Vec<FlatVarId>,
     params: ParamTable,
     events: Table<EventId, EventInfo>,
     report: StructureReport,
@@ -106,6 +108,7 @@ impl CompiledModel {
             slots: t.slots,
             n_states: t.n_states,
             vars: t.vars,
+            outputs: t.outputs,
             params: t.params,
             events,
             report: t.report,
@@ -146,6 +149,56 @@ impl CompiledModel {
     /// Number of recorded variables.
     pub fn n_vars(&self) -> usize {
         self.vars.len()
+    }
+
+    /// The variables declared `output = true`, in declaration order.
+    pub fn declared_outputs(&self) -> &[FlatVarId] {
+        &self.outputs
+    }
+
+    /// The variables a selection records, in the model's order (patterns) or as given (ids).
+    pub fn select_vars(&self, sel: &VarSelection) -> Result<Vec<FlatVarId>, OptionsError> {
+        match sel {
+            VarSelection::All => Ok(self.vars.ids().collect()),
+            VarSelection::Ids(ids) => Ok(ids.clone()),
+            VarSelection::StatesAndOutputs => {
+                let mut ids: Vec<FlatVarId> = (0..self.n_states)
+                    .filter_map(|i| self.vars.get(&self.slots.as_slice()[i]))
+                    .collect();
+                ids.extend(
+                    self.outputs
+                        .iter()
+                        .filter(|v| !ids.contains(v))
+                        .collect::<Vec<_>>(),
+                );
+                Ok(ids)
+            }
+            VarSelection::Patterns(patterns) => {
+                let mut keep = vec![false; self.vars.len()];
+                for text in patterns {
+                    let pattern =
+                        glob::Pattern::new(text).map_err(|e| OptionsError::BadPattern {
+                            pattern: text.clone(),
+                            message: e.msg.to_string(),
+                        })?;
+                    let mut hit = false;
+                    for (k, name) in self.vars.as_slice().iter().enumerate() {
+                        if pattern.matches(name) {
+                            keep[k] = true;
+                            hit = true;
+                        }
+                    }
+                    if !hit {
+                        return Err(OptionsError::NoMatch {
+                            pattern: text.clone(),
+                            model: self.name.clone(),
+                            similar: self.vars.as_slice().iter().take(5).cloned().collect(),
+                        });
+                    }
+                }
+                Ok(self.vars.ids().filter(|v| keep[v.index()]).collect())
+            }
+        }
     }
 
     /// A recorded variable by its dotted name.

@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::reduce::FlatVarId;
+
 /// Which integrator runs the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SolverChoice {
@@ -47,6 +49,29 @@ pub enum OutputTimes {
     Times(Vec<f64>),
 }
 
+/// Which variables a simulation records (the columns of its result or output file). Every
+/// variable is computed at each recorded time either way (the output tape evaluates them all in
+/// one sweep); the selection decides what is kept or written.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum VarSelection {
+    /// Every flat variable (the library's default, so results can be read by any name).
+    #[default]
+    All,
+    /// The states and the variables declared `output = true` (the command line's default).
+    StatesAndOutputs,
+    /// The variables whose flat names match one of these glob patterns (`*` any run of
+    /// characters, dots included; `?` one character; `[abc]` a class), in the model's order. A
+    /// pattern that matches nothing is an error ([`OptionsError::NoMatch`]).
+    Patterns(Vec<String>),
+    /// These variables, in this order.
+    Ids(Vec<FlatVarId>),
+}
+
+/// Default of [`SimOptions::max_rows`]: a million rows, about 20 MB of CSV per column (a CSV
+/// number takes ~20 characters) and 8 MB per column in memory: far more than a plot needs, and
+/// small enough that a mistyped `--interval 1e-9` is refused instead of filling the disk.
+pub const DEFAULT_MAX_ROWS: u64 = 1_000_000;
+
 /// Settings of one simulation.
 #[derive(Clone, Debug)]
 pub struct SimOptions {
@@ -74,6 +99,16 @@ pub struct SimOptions {
     /// accelerations or constraint forces that vary fast (the golfer: 3.2x fewer steps, same
     /// results to 1e-8). No effect on CVODE.
     pub algebraic_error_test: bool,
+    /// The recorded variables.
+    pub vars: VarSelection,
+    /// Most rows a simulation may record (the start, each output time, two per event): a run
+    /// whose output times alone exceed it is refused before it starts
+    /// ([`OptionsError::TooManyRows`]), one whose events push it past stops
+    /// ([`SimError::RowLimit`](super::SimError::RowLimit)).
+    pub max_rows: u64,
+    /// Whether a NaN or infinite value in a recorded variable is accepted (`false`: the run
+    /// stops with [`SimError::NonFinite`](super::SimError::NonFinite) naming it).
+    pub allow_nonfinite: bool,
 }
 
 impl Default for SimOptions {
@@ -91,6 +126,120 @@ impl Default for SimOptions {
             max_step: None,
             max_steps: 100_000,
             algebraic_error_test: true,
+            vars: VarSelection::All,
+            max_rows: DEFAULT_MAX_ROWS,
+            allow_nonfinite: false,
+        }
+    }
+}
+
+impl SimOptions {
+    /// How many rows the output times alone make (the start, each output time strictly inside
+    /// the span, and the stop time), without events; a float, so that a span of 1e300 s at 1 ms
+    /// gives a number to refuse rather than an overflow.
+    pub fn output_rows(&self) -> f64 {
+        let inside = match &self.output {
+            OutputTimes::Interval(dt) => ((self.t_end - self.t_start) / dt).floor().max(0.0),
+            OutputTimes::Times(ts) => ts
+                .iter()
+                .filter(|&&t| t > self.t_start && t < self.t_end)
+                .count() as f64,
+        };
+        inside + 2.0
+    }
+}
+
+/// Output times strictly after the start, up to and including the stop time, generated as the
+/// run goes (a fine interval over a long span never becomes a vector of times). For
+/// [`OutputTimes::Interval`] the `k`-th time is `t_start + k dt`, computed afresh each time
+/// (no drift from summing); values at or past the stop time give way to the stop time itself.
+#[derive(Clone, Debug)]
+pub struct OutputSchedule {
+    kind: ScheduleKind,
+    t_end: f64,
+    done: bool,
+}
+
+#[derive(Clone, Debug)]
+enum ScheduleKind {
+    /// `t_start + k dt` for `k = 1..=n`, `n = floor((t_end - t_start) / dt)`.
+    Interval {
+        t_start: f64,
+        dt: f64,
+        k: f64,
+        n: f64,
+    },
+    /// Given times inside the span, ascending, without repeats.
+    Times { ts: Vec<f64>, next: usize },
+}
+
+impl OutputSchedule {
+    /// The schedule of `o` (checked settings: a positive interval, ascending times).
+    pub fn new(o: &SimOptions) -> Self {
+        let kind = match &o.output {
+            OutputTimes::Interval(dt) => ScheduleKind::Interval {
+                t_start: o.t_start,
+                dt: *dt,
+                k: 1.0,
+                n: ((o.t_end - o.t_start) / dt).floor(),
+            },
+            OutputTimes::Times(ts) => {
+                let mut ts: Vec<f64> = ts
+                    .iter()
+                    .copied()
+                    .filter(|&t| t > o.t_start && t < o.t_end)
+                    .collect();
+                ts.dedup();
+                ScheduleKind::Times { ts, next: 0 }
+            }
+        };
+        Self {
+            kind,
+            t_end: o.t_end,
+            done: false,
+        }
+    }
+
+    /// The next output time, or `None` after the stop time was passed.
+    pub fn current(&self) -> Option<f64> {
+        if self.done {
+            return None;
+        }
+        let t = match &self.kind {
+            ScheduleKind::Interval { t_start, dt, k, n } if k <= n => t_start + k * dt,
+            ScheduleKind::Interval { .. } => self.t_end,
+            ScheduleKind::Times { ts, next } => ts.get(*next).copied().unwrap_or(self.t_end),
+        };
+        Some(if t < self.t_end { t } else { self.t_end })
+    }
+
+    /// Moves past the current output time (and past later ones equal to it: far from zero a
+    /// tiny interval can round several `t_start + k dt` to one number).
+    pub fn advance(&mut self) {
+        let Some(now) = self.current() else { return };
+        if now == self.t_end {
+            self.done = true;
+            return;
+        }
+        while self.current() == Some(now) {
+            match &mut self.kind {
+                ScheduleKind::Interval { k, .. } => *k += 1.0,
+                ScheduleKind::Times { next, .. } => *next += 1,
+            }
+        }
+    }
+
+    /// Moves past every output time at or before `t`.
+    pub fn skip_through(&mut self, t: f64) {
+        if let ScheduleKind::Interval { t_start, dt, k, n } = &mut self.kind {
+            // Jump close (an event late in a long span), then step exactly.
+            let jump = (((t - *t_start) / *dt).floor() - 1.0).min(*n + 1.0);
+            if jump > *k {
+                *k = jump;
+            }
+        }
+        while self.current().is_some_and(|c| c <= t) {
+            self.advance();
         }
     }
 }
@@ -152,6 +301,35 @@ pub enum OptionsError {
         /// The integrator unknowns.
         unknowns: Vec<String>,
     },
+    /// The output times would make more rows than [`SimOptions::max_rows`].
+    #[error(
+        "the output would have about {rows:.3e} rows, more than the limit of {limit}; use a \
+         coarser output interval or a shorter span, or raise the limit"
+    )]
+    TooManyRows {
+        /// Rows the output times make.
+        rows: f64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A `--vars` pattern that matches no variable.
+    #[error("no variable of `{model}` matches `{pattern}`{}", hint(.similar))]
+    NoMatch {
+        /// The pattern.
+        pattern: String,
+        /// Model name.
+        model: String,
+        /// A few variable names, to show what names look like.
+        similar: Vec<String>,
+    },
+    /// A malformed glob pattern.
+    #[error("bad variable pattern `{pattern}`: {message}")]
+    BadPattern {
+        /// The pattern.
+        pattern: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A per-unknown absolute tolerance that is not positive and finite.
     #[error("absolute tolerance of `{name}` must be positive ({atol})")]
     BadAtol {
@@ -160,4 +338,13 @@ pub enum OptionsError {
         /// The tolerance given.
         atol: f64,
     },
+}
+
+/// ` (variables include a, b, c)` or nothing.
+fn hint(names: &[String]) -> String {
+    if names.is_empty() {
+        String::new()
+    } else {
+        format!(" (variables include {})", names.join(", "))
+    }
 }

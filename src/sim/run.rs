@@ -8,18 +8,41 @@ use fairway_solver::{
 use super::adapter::{Adapter, DaeAdapter, Integrator};
 use super::error::SimError;
 use super::model::CompiledModel;
-use super::options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
+use super::options::{OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice};
+use super::record::{MemorySink, Recorder, RunSummary, Sink};
 use super::result::{EventRecord, SimResult};
 use crate::eval::Compiled;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`] and
-/// [`ParamSet`](super::ParamSet)).
+/// [`ParamSet`](super::ParamSet)), keeping the recorded rows in memory.
 pub fn simulate(
     model: &CompiledModel,
     p: &[f64],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    let mut sink = MemorySink::default();
+    let run = simulate_into(model, p, opts, &mut sink)?;
+    Ok(SimResult {
+        names: sink.names,
+        times: sink.times,
+        rows: sink.rows,
+        events: run.events,
+        stats: run.stats,
+        solver: run.solver,
+        stopped_by: run.stopped_by,
+    })
+}
+
+/// Simulates `model` with parameter vector `p`, handing each recorded row to `sink` as the
+/// integration goes (nothing grows with the number of rows but what the sink keeps).
+pub fn simulate_into(
+    model: &CompiledModel,
+    p: &[f64],
+    opts: &SimOptions,
+    sink: &mut dyn Sink,
+) -> Result<RunSummary, SimError> {
     validate(model, p, opts)?;
+    let mut rec = Recorder::new(model, opts, sink)?;
     let y0 = model.start_values(p);
     for (name, &v) in model.slots().as_slice().iter().zip(&y0) {
         if !v.is_finite() {
@@ -29,8 +52,8 @@ pub fn simulate(
             });
         }
     }
-    let times = output_times(opts);
-    let first_out = times.first().copied().unwrap_or(opts.t_end);
+    let times = OutputSchedule::new(opts);
+    let first_out = times.current().unwrap_or(opts.t_end);
     let solver_err = |source: SolverError| SimError::Solver {
         model: model.name().to_string(),
         source,
@@ -52,7 +75,7 @@ pub fn simulate(
             let o = integrator_options(model, model.dae(), opts, tol);
             let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
             initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, &times, "ida")
+            run_loop(model, &mut ida, opts, times, &mut rec, "ida")
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = model.ode() else {
@@ -66,10 +89,12 @@ pub fn simulate(
             let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
             let o = CvodeOptions::from_ida(method, integrator_options(model, ode, opts, tol));
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
-            run_loop(model, &mut cv, opts, &times, name)
+            run_loop(model, &mut cv, opts, times, &mut rec, name)
         }
     };
-    run.map_err(|e| e.into_sim_error(model))
+    let mut run = run.map_err(|e| e.into_sim_error(model))?;
+    (run.final_values, run.t_final, run.rows) = rec.finish()?;
+    Ok(run)
 }
 
 /// The settings both integrators get from the simulation options (CVODE adds its method): the
@@ -157,6 +182,14 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
         }
         _ => {}
     }
+    let rows = o.output_rows();
+    if rows > o.max_rows as f64 {
+        return Err(OptionsError::TooManyRows {
+            rows,
+            limit: o.max_rows,
+        }
+        .into());
+    }
     Ok(())
 }
 
@@ -187,21 +220,6 @@ fn absolute_tolerances(model: &CompiledModel, o: &SimOptions) -> Result<Atol, Si
     Ok(Atol::Vector(v))
 }
 
-/// Output times strictly after the start, up to and including the stop time.
-fn output_times(o: &SimOptions) -> Vec<f64> {
-    let mut ts: Vec<f64> = match &o.output {
-        OutputTimes::Interval(dt) => {
-            let n = ((o.t_end - o.t_start) / dt).floor() as usize;
-            (1..=n).map(|k| o.t_start + k as f64 * dt).collect()
-        }
-        OutputTimes::Times(ts) => ts.clone(),
-    };
-    ts.retain(|&t| t > o.t_start && t < o.t_end);
-    ts.push(o.t_end);
-    ts.dedup();
-    ts
-}
-
 fn add_stats(total: &mut Stats, s: &Stats) {
     total.steps += s.steps;
     total.residual_evals += s.residual_evals;
@@ -215,23 +233,6 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     total.last_order = s.last_order;
     total.last_step = s.last_step;
     total.current_time = s.current_time;
-}
-
-struct Recorder {
-    n_vars: usize,
-    outputs: Vec<f64>,
-    yp: Vec<f64>,
-    times: Vec<f64>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Recorder {
-    fn record(&mut self, integ: &mut dyn Integrator) {
-        integ.derivative(&mut self.yp);
-        integ.outputs(&self.yp, &mut self.outputs);
-        self.times.push(integ.time());
-        self.rows.push(self.outputs[..self.n_vars].to_vec());
-    }
 }
 
 /// Fixes the held branch of conditions that sit exactly on their switch at the start.
@@ -279,6 +280,8 @@ fn settle_initial_modes(
 enum LoopError {
     /// The integrator failed.
     Solver(SolverError),
+    /// Recording failed (a sink error, the row limit, a non-finite value).
+    Record(SimError),
     /// An event accumulates (see [`ZenoWatch`]).
     Zeno {
         event: String,
@@ -294,9 +297,16 @@ impl From<SolverError> for LoopError {
     }
 }
 
+impl From<SimError> for LoopError {
+    fn from(e: SimError) -> Self {
+        LoopError::Record(e)
+    }
+}
+
 impl LoopError {
     fn into_sim_error(self, model: &CompiledModel) -> SimError {
         match self {
+            LoopError::Record(e) => e,
             LoopError::Solver(source) => SimError::Solver {
                 model: model.name().to_string(),
                 source,
@@ -363,37 +373,33 @@ impl ZenoWatch {
     }
 }
 
+/// Integrates from output time to output time, recording into `rec`; the summary's final
+/// values and row count are filled in by the caller ([`Recorder::finish`]).
 fn run_loop(
     model: &CompiledModel,
     integ: &mut dyn Integrator,
     opts: &SimOptions,
-    times: &[f64],
+    mut times: OutputSchedule,
+    rec: &mut Recorder<'_>,
     solver: &'static str,
-) -> Result<SimResult, LoopError> {
-    let n_y = model.slots().len();
+) -> Result<RunSummary, LoopError> {
     let n_user = model.events().len();
-    let mut rec = Recorder {
-        n_vars: model.n_vars(),
-        outputs: vec![0.0; model.dae().n_outputs()],
-        yp: vec![0.0; n_y],
-        times: Vec::with_capacity(times.len() + 1),
-        rows: Vec::with_capacity(times.len() + 1),
-    };
     let mut events = Vec::new();
     let mut total = Stats::default();
     let mut stopped_by = None;
     let mut zeno = ZenoWatch::new(n_user, opts.t_end - opts.t_start);
-    settle_initial_modes(model, integ, times[0], &mut total)?;
-    rec.record(integ);
-    let mut next = 0;
-    while next < times.len() {
-        match integ.advance(times[next])? {
+    let first_out = times.current().unwrap_or(opts.t_end);
+    settle_initial_modes(model, integ, first_out, &mut total)?;
+    rec.begin()?;
+    rec.record(integ)?;
+    while let Some(next) = times.current() {
+        match integ.advance(next)? {
             StepOutcome::Reached { .. } | StepOutcome::StopTime { .. } => {
-                rec.record(integ);
-                next += 1;
+                rec.record(integ)?;
+                times.advance();
             }
             StepOutcome::Root { t, which } => {
-                rec.record(integ);
+                rec.record(integ)?;
                 let mut y = integ.state().to_vec();
                 let mut changed = false;
                 let mut stop = false;
@@ -403,10 +409,12 @@ fn run_loop(
                     if which.get(k).copied().unwrap_or(0) == 0 {
                         continue;
                     }
-                    events.push(EventRecord {
+                    let record = EventRecord {
                         t,
                         name: name.to_string(),
-                    });
+                    };
+                    rec.event(&record)?;
+                    events.push(record);
                     if let Some((interval, count)) = zeno.fired(k, t) {
                         return Err(LoopError::Zeno {
                             event: name.to_string(),
@@ -435,29 +443,29 @@ fn run_loop(
                 // Output times the event landed on are covered by its own rows, and the
                 // integrator must restart towards a later time (IDA's calc_ic and CVODE's stop
                 // time both refuse the current one).
-                while next < times.len() && times[next] <= t {
-                    next += 1;
-                }
-                if stop || next == times.len() {
+                times.skip_through(t);
+                let next = times.current();
+                if stop || next.is_none() {
                     if changed {
                         integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
-                        rec.record(integ);
+                        rec.record(integ)?;
                     }
                     break;
                 }
-                if changed {
+                if let (true, Some(next)) = (changed, next) {
                     add_stats(&mut total, &integ.stats());
-                    integ.restart(t, &y, times[next])?;
-                    rec.record(integ);
+                    integ.restart(t, &y, next)?;
+                    rec.record(integ)?;
                 }
             }
         }
     }
     add_stats(&mut total, &integ.stats());
-    Ok(SimResult {
-        names: model.vars().as_slice().to_vec(),
-        times: rec.times,
-        rows: rec.rows,
+    Ok(RunSummary {
+        all_names: model.vars().as_slice().to_vec(),
+        final_values: Vec::new(),
+        t_final: opts.t_start,
+        rows: 0,
         events,
         stats: total,
         solver,
