@@ -193,6 +193,7 @@ fn sim_options() -> SimOptions {
         max_step: None,
         max_steps: MAX_STEPS,
         algebraic_error_test: true,
+        ..SimOptions::default()
     }
 }
 

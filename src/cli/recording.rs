@@ -33,7 +33,7 @@ fn parse_rows(text: &str) -> Result<u64, String> {
         .parse()
         .map_err(|_| format!("`{text}` is not a number"))?;
     // 2^53: every whole number below it is exact in an f64.
-    if !(v >= 1.0 && v <= 9_007_199_254_740_992.0 && v.fract() == 0.0) {
+    if !((1.0..=9_007_199_254_740_992.0).contains(&v) && v.fract() == 0.0) {
         return Err(format!(
             "`{text}` must be a whole number from 1 to 2^53 (9.0e15)"
         ));

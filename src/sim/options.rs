@@ -135,8 +135,9 @@ impl Default for SimOptions {
 
 impl SimOptions {
     /// How many rows the output times alone make (the start, each output time strictly inside
-    /// the span, and the stop time), without events; a float, so that a span of 1e300 s at 1 ms
-    /// gives a number to refuse rather than an overflow.
+    /// the span, and the stop time), without events: exact, or one over when an interval ends
+    /// on the stop time. A float, so that a span of 1e300 s at 1 ms gives a number to refuse
+    /// rather than an overflow.
     pub fn output_rows(&self) -> f64 {
         let inside = match &self.output {
             OutputTimes::Interval(dt) => ((self.t_end - self.t_start) / dt).floor().max(0.0),
@@ -346,5 +347,95 @@ fn hint(names: &[String]) -> String {
         String::new()
     } else {
         format!(" (variables include {})", names.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The times the schedule yields (the old eager implementation built this vector).
+    fn collect(o: &SimOptions) -> Vec<f64> {
+        let mut s = OutputSchedule::new(o);
+        let mut v = Vec::new();
+        while let Some(t) = s.current() {
+            v.push(t);
+            s.advance();
+        }
+        v
+    }
+
+    /// The pre-streaming output times: every interval (or the given times) inside the span,
+    /// then the stop time, without repeats.
+    fn eager(o: &SimOptions) -> Vec<f64> {
+        let mut ts: Vec<f64> = match &o.output {
+            OutputTimes::Interval(dt) => {
+                let n = ((o.t_end - o.t_start) / dt).floor() as usize;
+                (1..=n).map(|k| o.t_start + k as f64 * dt).collect()
+            }
+            OutputTimes::Times(ts) => ts.clone(),
+        };
+        ts.retain(|&t| t > o.t_start && t < o.t_end);
+        ts.push(o.t_end);
+        ts.dedup();
+        ts
+    }
+
+    #[test]
+    fn lazy_times_equal_the_eager_ones() {
+        for (t_start, t_end, output) in [
+            (0.0, 1.0, OutputTimes::Interval(0.1)),
+            (0.0, 3.0, OutputTimes::Interval(0.01)),
+            (-1.0, 2.5, OutputTimes::Interval(0.3)),
+            (0.0, 1.0, OutputTimes::Interval(2.0)),
+            (
+                0.0,
+                1.0,
+                OutputTimes::Times(vec![-1.0, 0.0, 0.2, 0.2, 0.5, 1.0, 3.0]),
+            ),
+            (0.0, 1.0, OutputTimes::Times(Vec::new())),
+        ] {
+            let o = SimOptions {
+                t_start,
+                t_end,
+                output,
+                ..SimOptions::default()
+            };
+            assert_eq!(collect(&o), eager(&o), "{o:?}");
+            // The count is exact or one over (an interval that divides the span lands on the
+            // stop time, counted twice): an upper bound.
+            let extra = o.output_rows() - (eager(&o).len() as f64 + 1.0);
+            assert!(extra == 0.0 || extra == 1.0, "{o:?}: {extra}");
+        }
+    }
+
+    #[test]
+    fn skipping_lands_on_the_next_time_after_an_event() {
+        let o = SimOptions {
+            t_end: 1e6,
+            output: OutputTimes::Interval(1.0),
+            ..SimOptions::default()
+        };
+        let mut s = OutputSchedule::new(&o);
+        s.skip_through(123_456.5);
+        assert_eq!(s.current(), Some(123_457.0));
+        s.skip_through(123_457.0);
+        assert_eq!(s.current(), Some(123_458.0));
+        s.skip_through(2e6);
+        assert_eq!(s.current(), None);
+    }
+
+    #[test]
+    fn a_span_of_1e300_is_counted_not_built() {
+        let o = SimOptions {
+            t_end: 1e300,
+            output: OutputTimes::Interval(1e-3),
+            ..SimOptions::default()
+        };
+        assert!(o.output_rows() > 1e302);
+        let mut s = OutputSchedule::new(&o);
+        assert_eq!(s.current(), Some(1e-3));
+        s.advance();
+        assert_eq!(s.current(), Some(2e-3));
     }
 }
