@@ -107,7 +107,7 @@ pub struct SimOptions {
     /// ([`SimError::RowLimit`](super::SimError::RowLimit)).
     pub max_rows: u64,
     /// Whether a NaN or infinite value in a recorded variable is accepted (`false`: the run
-    /// stops with [`SimError::NonFinite`](super::SimError::NonFinite) naming it).
+    /// stops with [`SimError::NonFiniteOutput`](super::SimError::NonFiniteOutput) naming it).
     pub allow_nonfinite: bool,
 }
 

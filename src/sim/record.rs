@@ -3,7 +3,7 @@
 //! [`MemorySink`] keeps the rows (the [`SimResult`](super::SimResult) of
 //! [`simulate`](super::simulate)); the command line streams them to a CSV file.
 //!
-//! Between the loop and the sink sits the [`Recorder`]: it evaluates the model's outputs at the
+//! Between the loop and the sink sits the `Recorder`: it evaluates the model's outputs at the
 //! current point, picks the selected columns ([`VarSelection`](super::VarSelection)), refuses a
 //! non-finite value unless allowed, and counts rows against [`SimOptions::max_rows`]. Its
 //! buffers are sized once, so recording a row allocates nothing.
