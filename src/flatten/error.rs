@@ -19,12 +19,42 @@ pub enum FlattenError {
         /// The closest defined name.
         suggestion: Option<String>,
     },
-    /// A component type that extends itself.
-    #[error("{loc}: `extends` cycle through component type `{name}`")]
+    /// A component type that extends itself, directly or through its bases.
+    #[error("{loc}: `extends` cycle: {}", .cycle.join(" -> "))]
     ExtendsCycle {
-        /// Where.
+        /// The `extends` entry that closes the cycle.
         loc: Location,
         /// The type.
+        name: String,
+        /// The types of the cycle, from `name` back to `name`.
+        cycle: Vec<String>,
+    },
+    /// A component type that contains an instance of itself, directly or through its
+    /// sub-components (its instance tree would be infinite).
+    #[error("{loc}: component type `{name}` contains itself: {}", .cycle.join(" -> "))]
+    InstanceCycle {
+        /// The sub-component declaration that closes the cycle.
+        loc: Location,
+        /// The type.
+        name: String,
+        /// From the outer instance of `name` to the inner one, each `instance (Type)`.
+        cycle: Vec<String>,
+    },
+    /// `extends` or sub-components nested past their limit
+    /// ([`MAX_EXTENDS_DEPTH`](super::expand::MAX_EXTENDS_DEPTH),
+    /// [`MAX_INSTANCE_DEPTH`](super::instantiate::MAX_INSTANCE_DEPTH)).
+    #[error(
+        "{loc}: {what} nested more than {limit} levels deep (at `{name}`); the limit keeps \
+             loading bounded (docs/model-format.md, Limitations)"
+    )]
+    TooDeep {
+        /// The declaration that goes past the limit.
+        loc: Location,
+        /// `extends` or `sub-components`.
+        what: &'static str,
+        /// The limit.
+        limit: usize,
+        /// The type (extends) or instance path (sub-components) past the limit.
         name: String,
     },
     /// Two declarations with one name in one component.

@@ -7,6 +7,11 @@ use std::sync::Arc;
 use super::error::{suggest, FlattenError};
 use crate::model::{ComponentDef, Library, Location};
 
+/// How many levels of `extends` a component type may have (a type extending a type extending
+/// ... ). Expansion recurses once per level; 64 is far beyond real models (the library's deepest
+/// is 2) and keeps the stack small.
+pub const MAX_EXTENDS_DEPTH: usize = 64;
+
 /// Expands component types, caching each result (a type is expanded once per flattening).
 pub struct Expander<'a> {
     library: &'a Library,
@@ -54,9 +59,20 @@ impl<'a> Expander<'a> {
                 suggestion: suggest(name, self.library.components.keys().map(String::as_str)),
             });
         };
-        if stack.iter().any(|s| s == name) {
+        if let Some(first) = stack.iter().position(|s| s == name) {
+            let mut cycle = stack[first..].to_vec();
+            cycle.push(name.to_string());
             return Err(FlattenError::ExtendsCycle {
                 loc: loc.clone(),
+                name: name.to_string(),
+                cycle,
+            });
+        }
+        if stack.len() >= MAX_EXTENDS_DEPTH {
+            return Err(FlattenError::TooDeep {
+                loc: loc.clone(),
+                what: "`extends`",
+                limit: MAX_EXTENDS_DEPTH,
                 name: name.to_string(),
             });
         }

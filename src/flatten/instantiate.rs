@@ -13,6 +13,12 @@ use crate::model::{
 };
 use crate::units::{parse_unit, Dimension};
 
+/// How many levels of sub-components an instance tree may have (the top level is depth 0).
+/// Instantiation recurses once per level; 64 is far beyond real models (the golfer's deepest
+/// instance, a muscle's activation inside a joint drive inside the golfer, is at depth 3) and
+/// keeps the stack small.
+pub const MAX_INSTANCE_DEPTH: usize = 64;
+
 /// A scope: the prefix of an instance's flat names (`"R1."`, `""` at the top) and a readable
 /// description (`R1 (Resistor)`).
 #[derive(Clone, Debug)]
@@ -120,6 +126,7 @@ pub fn declare(
             .iter()
             .map(|r| (r.path.clone(), (r.clone(), false)))
             .collect(),
+        path: vec![(String::new(), root.to_string())],
     };
     let scope = Scope {
         prefix: String::new(),
@@ -163,6 +170,9 @@ struct Builder<'a> {
     out: Declarations,
     /// Redeclared instance paths, and whether each was found.
     redeclare: HashMap<String, (Redeclare, bool)>,
+    /// The instances from the top down to the one being declared: (instance name, type); the
+    /// top level has an empty name.
+    path: Vec<(String, String)>,
 }
 
 impl Builder<'_> {
@@ -347,7 +357,9 @@ impl Builder<'_> {
             };
             let pm = pass(&param_mods, &sub.parameters);
             let sm = pass(&start_mods, &sub.starts);
+            self.enter(&sub.name, &type_name, &sub.loc, &path)?;
             self.instance(&sub_scope, &type_name, &type_loc, pm, sm)?;
+            self.path.pop();
         }
         for eq in &def.equations {
             self.out.equations.push((scope.clone(), eq.clone()));
@@ -358,6 +370,43 @@ impl Builder<'_> {
         for e in &def.events {
             self.out.events.push((scope.clone(), e.clone()));
         }
+        Ok(())
+    }
+
+    /// Pushes sub-component `name` of type `type_name` (declared at `loc`, flat path `flat`)
+    /// onto the instance path, refusing a type that is already on it (an infinite tree) and a
+    /// path past [`MAX_INSTANCE_DEPTH`].
+    fn enter(
+        &mut self,
+        name: &str,
+        type_name: &str,
+        loc: &Location,
+        flat: &str,
+    ) -> Result<(), FlattenError> {
+        if let Some(first) = self.path.iter().position(|(_, t)| t == type_name) {
+            let cycle = self.path[first..]
+                .iter()
+                .chain(std::iter::once(&(name.to_string(), type_name.to_string())))
+                .map(|(n, t)| match n.is_empty() {
+                    true => t.clone(),
+                    false => format!("{n} ({t})"),
+                })
+                .collect();
+            return Err(FlattenError::InstanceCycle {
+                loc: loc.clone(),
+                name: type_name.to_string(),
+                cycle,
+            });
+        }
+        if self.path.len() > MAX_INSTANCE_DEPTH {
+            return Err(FlattenError::TooDeep {
+                loc: loc.clone(),
+                what: "sub-components",
+                limit: MAX_INSTANCE_DEPTH,
+                name: flat.to_string(),
+            });
+        }
+        self.path.push((name.to_string(), type_name.to_string()));
         Ok(())
     }
 

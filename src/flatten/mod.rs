@@ -17,7 +17,8 @@ use crate::model::{Library, Location};
 use crate::units::Dimension;
 
 pub use error::FlattenError;
-pub use instantiate::Redeclare;
+pub use expand::MAX_EXTENDS_DEPTH;
+pub use instantiate::{Redeclare, MAX_INSTANCE_DEPTH};
 
 /// Whether a variable belongs to a connector, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

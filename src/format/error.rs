@@ -48,12 +48,28 @@ pub enum FormatError {
         previous: Location,
     },
     /// Files that use each other.
-    #[error("{loc}: `uses` cycle: {} is already being loaded", path.display())]
+    #[error("{loc}: `uses` cycle: {}", show_chain(.cycle))]
     UseCycle {
         /// The `uses` entry that closes the cycle.
         loc: Location,
         /// The file.
         path: PathBuf,
+        /// The files of the cycle, from the first to use `path` to `path` again.
+        cycle: Vec<PathBuf>,
+    },
+    /// `uses` nested deeper than [`MAX_USES_DEPTH`](super::load::MAX_USES_DEPTH) files.
+    #[error(
+        "{loc}: `uses` nested more than {limit} files deep ({}); the limit keeps loading \
+         bounded (docs/model-format.md, Limitations): let one file use the others directly",
+        show_chain(.chain)
+    )]
+    UsesTooDeep {
+        /// The `uses` entry that goes past the limit.
+        loc: Location,
+        /// The limit.
+        limit: usize,
+        /// The first and last files of the chain.
+        chain: Vec<PathBuf>,
     },
     /// A value of the wrong kind.
     #[error("{loc}: {message}")]
@@ -63,4 +79,18 @@ pub enum FormatError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// `a.toml -> b.toml -> a.toml`, or, for a long chain, its first and last three links around
+/// `...`.
+fn show_chain(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    if names.len() <= 7 {
+        return names.join(" -> ");
+    }
+    format!(
+        "{} -> ... -> {}",
+        names[..3].join(" -> "),
+        names[names.len() - 3..].join(" -> ")
+    )
 }

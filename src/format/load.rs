@@ -16,6 +16,11 @@ use crate::model::{
     Modification, ParamDecl, SourceFile, SubComponent, Text, Value, VarDecl,
 };
 
+/// How many files deep a chain of `uses` may go (the root file is depth 1). Loading is
+/// recursive, one frame per file of the chain; 64 is far beyond any real model (the golfer's
+/// deepest chain is 3) and keeps the stack small on every platform.
+pub const MAX_USES_DEPTH: usize = 64;
+
 /// Simulation settings written in a model file; each value keeps its location so that a bad
 /// unit can be reported there.
 #[derive(Clone, Debug, Default)]
@@ -139,11 +144,22 @@ impl Loader {
         for used in &schema.uses {
             let path = normalize(&dir.join(used.get_ref()));
             let loc = Location::in_file(source, used.span().start);
-            if stack.contains(&path) {
-                return Err(FormatError::UseCycle { loc, path });
+            if let Some(first) = stack.iter().position(|p| *p == path) {
+                let mut cycle = stack[first..].to_vec();
+                cycle.push(path.clone());
+                return Err(FormatError::UseCycle { loc, path, cycle });
             }
             if state.loaded.contains(&path) {
                 continue;
+            }
+            if stack.len() >= MAX_USES_DEPTH {
+                let mut chain = stack.clone();
+                chain.push(path);
+                return Err(FormatError::UsesTooDeep {
+                    loc,
+                    limit: MAX_USES_DEPTH,
+                    chain,
+                });
             }
             state.loaded.push(path.clone());
             let (src, sch) = self.parse_file(&path).map_err(|e| match e {

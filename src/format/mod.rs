@@ -6,4 +6,4 @@ pub mod load;
 pub mod schema;
 
 pub use error::FormatError;
-pub use load::{Loader, ModelFile, SimulationDefaults};
+pub use load::{Loader, ModelFile, SimulationDefaults, MAX_USES_DEPTH};
