@@ -1,21 +1,29 @@
 //! What a simulated swing is summarised by: the events of the swing (top of the backswing, the
 //! clubhead's lowest point), tempo, X-factor, clubhead speed and the energy balance.
 //!
-//! Definitions (docs/golf-model.md, "Swing metrics"):
-//! - **top of the backswing**: the instant the upper body stops turning back, i.e. the minimum
-//!   of the torso's rotation about the vertical, pelvis angle + torso angle (both positive
-//!   towards the target), searched before the peak clubhead speed;
-//! - **lowest point**: the minimum height of the face centre after the top (the paper's impact
-//!   happens near it, with the ball teed up: \[McNally2018] §2.3);
+//! Every metric is taken from the swing itself, never from the end of the run, so a longer
+//! `--t-end` (a follow-through, a second swing) changes none of them (docs/golf-model.md,
+//! "Swing metrics"):
+//! - **top of the backswing**: the first minimum of the upper body's rotation about the
+//!   vertical, pelvis angle + torso angle (both positive towards the target), that the rotation
+//!   then turns back from by [`TOP_REVERSAL_RAD`];
+//! - **lowest point**: the minimum height of the face centre after the top, the first one that
+//!   the face centre then rises [`LOW_RISE_M`] above (the paper's impact happens near it, with
+//!   the ball teed up: \[McNally2018] §2.3). That rise closes the **swing window**, address to
+//!   the first time the face centre is [`LOW_RISE_M`] above its lowest point;
 //! - **backswing** = address (t = 0) to the top, **downswing** = top to the lowest point,
 //!   **tempo** = backswing / downswing (the paper's "3:1 tempo", \[McNally2018] §2.2);
 //! - **X-factor at the top**: the torso angle relative to the pelvis there, magnitude;
-//! - **energy-balance error**: the largest |W(t) − (E(t) − E(0))| over the run, relative to the
-//!   largest |E(t) − E(0)|, with W the work of every joint torque (generators and passive) and
-//!   E the kinetic + potential energy of golfer and club.
+//! - **peak clubhead speed**: the largest face-centre speed from the top to the end of the
+//!   window;
+//! - **energy-balance error**: the largest |W(t) − (E(t) − E(0))| over the window, relative to
+//!   the largest |E(t) − E(0)| there, with W the work of every joint torque (generators and
+//!   passive) and E the kinetic + potential energy of golfer and club.
 //!
-//! Extremes are refined between samples by the parabola through the extreme sample and its two
-//! neighbours, so the 1 ms default output spacing gives times to well under a millisecond.
+//! A run that ends before the window closes has no metrics ([`MetricsError`] says what is
+//! missing). Extremes are refined between samples by the parabola through the extreme sample
+//! and its two neighbours, so the 1 ms default output spacing gives times to well under a
+//! millisecond.
 
 use serde::Serialize;
 
@@ -38,6 +46,19 @@ pub struct SwingSeries<'a> {
     pub energy: &'a [f64],
 }
 
+/// How far the upper body's rotation must turn back past a minimum for that minimum to be the
+/// top of the backswing, rad (about 11.5 deg): a tenth of the paper's backswing turn (about
+/// 115 deg at the top), far above any wobble of the rotation during the takeaway, and reached
+/// within about 40 ms of the top of a real downswing.
+pub const TOP_REVERSAL_RAD: f64 = 0.2;
+
+/// How far the face centre must rise above its lowest point after the top for that point to be
+/// the lowest and the swing window to close, m: twice the reach of a 4 in tee (101.6 mm,
+/// \[McNally2018] §2.3), so impact with a teed ball and the peak clubhead speed just after the
+/// bottom of the arc lie inside the window, and well before the follow-through (in the paper's
+/// swing the head is 0.2 m up 22 ms after its lowest point).
+pub const LOW_RISE_M: f64 = 0.2;
+
 /// The summary of one swing (SI units; angles in degrees where the name says `_deg`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SwingMetrics {
@@ -51,7 +72,7 @@ pub struct SwingMetrics {
     pub tempo: f64,
     /// Torso rotation relative to the pelvis at the top (magnitude), degrees.
     pub x_factor_top_deg: f64,
-    /// Largest clubhead (face-centre) speed, m/s.
+    /// Largest clubhead (face-centre) speed from the top to the end of the window, m/s.
     pub peak_speed_mps: f64,
     /// Its time, s.
     pub peak_speed_time_s: f64,
@@ -61,13 +82,14 @@ pub struct SwingMetrics {
     pub lowest_height_m: f64,
     /// Clubhead speed there, m/s.
     pub lowest_speed_mps: f64,
-    /// Relative energy-balance error (module doc).
+    /// Relative energy-balance error over the window (module doc).
     pub energy_balance_error: f64,
-    /// Largest |E(t) − E(0)|, J (the scale of that error).
+    /// Largest |E(t) − E(0)| over the window, J (the scale of that error).
     pub energy_change_j: f64,
 }
 
-/// A swing that has no top or no lowest point in the recorded interval.
+/// A swing that has no top or no lowest point in the recorded interval, or whose window does not
+/// close before the run ends.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("swing analysis: {what}")]
 pub struct MetricsError {
@@ -82,25 +104,36 @@ pub fn analyse(s: &SwingSeries<'_>) -> Result<SwingMetrics, MetricsError> {
     if n < 3 {
         return Err(err("fewer than three recorded times"));
     }
-    let speed_peak = arg_extreme(s.head_speed, 0..n, true).ok_or_else(|| err("no samples"))?;
     let rotation: Vec<f64> = s
         .q_pelvis
         .iter()
         .zip(s.q_torso)
         .map(|(p, t)| p + t)
         .collect();
-    let top = arg_extreme(&rotation, 0..speed_peak + 1, false)
-        .filter(|&k| k > 0 && k < speed_peak)
-        .ok_or_else(|| err("the torso never reverses before the peak clubhead speed"))?;
-    let low = arg_extreme(s.head_z, top..n, false)
-        .filter(|&k| k + 1 < n)
-        .ok_or_else(|| err("the clubhead's lowest point after the top is at the end of the run"))?;
+    let end_of = |what: &str| {
+        err(&format!(
+            "the run ends at t = {} s before {what}; simulate longer",
+            s.t[n - 1]
+        ))
+    };
+    let (top, _) = first_minimum(&rotation, 0, TOP_REVERSAL_RAD)
+        .ok_or_else(|| end_of("the upper body turns back from the top of the backswing"))?;
+    if top == 0 {
+        return Err(err("the upper body never turns away from the target"));
+    }
+    let (low, end) = first_minimum(s.head_z, top, LOW_RISE_M).ok_or_else(|| {
+        end_of(&format!(
+            "the clubhead rises {LOW_RISE_M} m above its lowest point after the top"
+        ))
+    })?;
+    let speed_peak =
+        arg_extreme(s.head_speed, top..end + 1, true).ok_or_else(|| err("no samples"))?;
     let (t_top, _) = refine(s.t, &rotation, top);
     let (t_peak, v_peak) = refine(s.t, s.head_speed, speed_peak);
     let (t_low, z_low) = refine(s.t, s.head_z, low);
     let mut balance = 0.0f64;
     let mut change = 0.0f64;
-    for k in 0..n {
+    for k in 0..=end {
         let de = s.energy[k] - s.energy[0];
         balance = balance.max((s.work[k] - de).abs());
         change = change.max(de.abs());
@@ -119,6 +152,21 @@ pub fn analyse(s: &SwingSeries<'_>) -> Result<SwingMetrics, MetricsError> {
         energy_balance_error: if change > 0.0 { balance / change } else { 0.0 },
         energy_change_j: change,
     })
+}
+
+/// The first minimum of `v` from index `from` on that `v` later rises `margin` above: the index
+/// of that minimum (the first one on ties) and of the first sample `margin` above it. `None`
+/// when `v` never rises that far before it ends.
+fn first_minimum(v: &[f64], from: usize, margin: f64) -> Option<(usize, usize)> {
+    let mut low = from;
+    for k in from..v.len() {
+        if v[k] < v[low] {
+            low = k;
+        } else if v[k] > v[low] + margin {
+            return Some((low, k));
+        }
+    }
+    None
 }
 
 /// Index of the largest (`max`) or smallest value of `v` in `range` (first one on ties).
@@ -197,21 +245,34 @@ mod tests {
         assert!((vm - 1.0).abs() < 1e-12, "{vm}");
     }
 
-    #[test]
-    fn a_synthetic_swing_has_the_constructed_events() {
-        // Pelvis and torso angles parabolas with their minimum (-0.4 rad each) at 0.75 s; head height a parabola with its
-        // minimum 0.1 m at 1.0 s; speed peaking at 1.02 s; work equals the energy change + 1e-6.
-        let t: Vec<f64> = (0..=1200).map(|k| k as f64 * 0.001).collect();
-        let qp: Vec<f64> = t.iter().map(|x| 0.25 * (x - 0.75).powi(2) - 0.4).collect();
+    /// A synthetic swing of `ms` milliseconds: pelvis and torso angles parabolas with their
+    /// minimum (-0.4 rad each) at 0.75 s; head height a parabola with its minimum 0.1 m at
+    /// 1.0 s; speed peaking at 1.02 s; work equals the energy change + 1e-6. Past 1.6 s a
+    /// "second swing" turns further back and takes the head lower than the first.
+    fn synthetic(ms: usize) -> [Vec<f64>; 7] {
+        let t: Vec<f64> = (0..=ms).map(|k| k as f64 * 0.001).collect();
+        let later = |x: f64, first: f64, second: f64| if x < 1.6 { first } else { second };
+        let qp: Vec<f64> = t
+            .iter()
+            .map(|&x| later(x, 2.0 * (x - 0.75).powi(2) - 0.4, 0.25 - 3.0 * (x - 1.6)))
+            .collect();
         let qt: Vec<f64> = qp.clone();
-        let z: Vec<f64> = t.iter().map(|x| 2.0 * (x - 1.0).powi(2) + 0.1).collect();
+        let z: Vec<f64> = t
+            .iter()
+            .map(|&x| later(x, 2.0 * (x - 1.0).powi(2) + 0.1, 0.82 - 2.0 * (x - 1.6)))
+            .collect();
         let sp: Vec<f64> = t
             .iter()
             .map(|x| 40.0 - 100.0 * (x - 1.02).powi(2))
             .collect();
         let e: Vec<f64> = t.iter().map(|x| 100.0 * x).collect();
         let w: Vec<f64> = e.iter().map(|v| v - e[0] + 1e-6).collect();
-        let m = analyse(&SwingSeries {
+        [t, qp, qt, z, sp, w, e]
+    }
+
+    fn analysed(ms: usize) -> Result<SwingMetrics, MetricsError> {
+        let [t, qp, qt, z, sp, w, e] = synthetic(ms);
+        analyse(&SwingSeries {
             t: &t,
             q_pelvis: &qp,
             q_torso: &qt,
@@ -220,7 +281,11 @@ mod tests {
             work: &w,
             energy: &e,
         })
-        .unwrap();
+    }
+
+    #[test]
+    fn a_synthetic_swing_has_the_constructed_events() {
+        let m = analysed(1500).unwrap();
         assert!((m.top_of_backswing_s - 0.75).abs() < 1e-9, "{m:?}");
         assert!((m.lowest_time_s - 1.0).abs() < 1e-9);
         assert!((m.lowest_height_m - 0.1).abs() < 1e-9);
@@ -229,6 +294,31 @@ mod tests {
         assert!((m.tempo - 3.0).abs() < 1e-8);
         // X-factor at the top: q_torso(0.75) = -0.4 rad.
         assert!((m.x_factor_top_deg - 0.4f64.to_degrees()).abs() < 1e-6);
-        assert!((m.energy_balance_error - 1e-6 / 120.0).abs() < 1e-12);
+        // The window closes at the first sample 0.2 m above the lowest point: 2 (t - 1)^2 > 0.2
+        // at t = 1.317 s, where E - E(0) = 131.7 J.
+        assert!((m.energy_change_j - 131.7).abs() < 1e-9, "{m:?}");
+        assert!((m.energy_balance_error - 1e-6 / 131.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn what_follows_the_window_changes_no_metric() {
+        let first = analysed(1500).unwrap();
+        // To 3 s the second swing turns further back (rotation down to -4 rad) and takes the
+        // head 1.9 m below the first swing's lowest point: every metric stays.
+        assert_eq!(analysed(3000).unwrap(), first);
+        assert_eq!(analysed(1320).unwrap(), first);
+    }
+
+    #[test]
+    fn a_run_that_ends_inside_the_window_says_so() {
+        // At 1.3 s the head is 0.18 m above its lowest point: the window is still open.
+        let e = analysed(1300).unwrap_err();
+        assert!(
+            e.what
+                .contains("ends at t = 1.3 s before the clubhead rises 0.2 m"),
+            "{e}"
+        );
+        let e = analysed(900).unwrap_err();
+        assert!(e.what.contains("upper body turns back"), "{e}");
     }
 }
