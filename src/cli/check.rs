@@ -39,7 +39,8 @@ fn preview(items: &[String], sep: &str, all: bool) -> String {
 /// Runs `fairway check`.
 pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     let path = model_path(&a.model);
-    let (_, sys) = reduce_file(&loader(), &path, a.root.as_deref())?;
+    let (_, sys) =
+        reduce_file(&loader(), &path, a.root.as_deref()).map_err(super::validate::model_failure)?;
     let r = sys.report();
     let mut out = String::new();
     outln!(out, "model `{}` ({})", sys.name(), path.display());

@@ -45,7 +45,8 @@ pub struct FitAeroArgs {
     /// Objective evaluations of the global (CRS2-LM) pass; 0 skips it.
     #[arg(long, default_value_t = FitSettings::default().global_evals)]
     global_evals: u32,
-    /// Objective evaluations of the local (BOBYQA) polish.
+    /// Objective evaluations of the local (BOBYQA) polish; 0 skips it (not both budgets 0:
+    /// use --no-fit).
     #[arg(long, default_value_t = FitSettings::default().local_evals)]
     local_evals: u32,
     /// Seed of the global pass.
@@ -70,6 +71,13 @@ struct Row {
 
 /// Runs `fairway fit-aero`.
 pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
+    super::validate::budgets(
+        &[
+            ("--global-evals", a.global_evals),
+            ("--local-evals", a.local_evals),
+        ],
+        a.no_fit,
+    )?;
     let shots = read_data(a.data.as_deref())?;
     let mut settings = FitSettings {
         global_evals: a.global_evals,

@@ -21,10 +21,11 @@ pub struct FitSwingArgs {
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
-    /// Swings the BOBYQA polish may simulate (each about 0.7 s in a release build).
+    /// Swings the BOBYQA polish may simulate (each about 0.7 s in a release build); 0 skips the
+    /// polish (not both budgets 0: use --no-fit).
     #[arg(long, default_value_t = FitSettings::default().local_evals)]
     evals: u32,
-    /// Swings of an optional global CRS2-LM pass before the polish (default none).
+    /// Swings of an optional global CRS2-LM pass before the polish (default 0: none).
     #[arg(long, default_value_t = FitSettings::default().global_evals)]
     global_evals: u32,
     /// Do not fit: only score the values committed in models/golf/golfer.toml.
@@ -38,6 +39,10 @@ pub struct FitSwingArgs {
 
 /// Runs `fairway fit-swing`.
 pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
+    super::validate::budgets(
+        &[("--evals", a.evals), ("--global-evals", a.global_evals)],
+        a.no_fit,
+    )?;
     let settings = FitSettings {
         local_evals: a.evals,
         global_evals: a.global_evals,

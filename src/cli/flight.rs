@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 use fairway::golf::flight::{AeroModel, Air, FlightError, FlightModel, Launch, LogProfile};
-use fairway::units::{quantity_in, Dimension};
+use fairway::units::Dimension;
 use serde_json::json;
 
 use super::output::{csv, write_atomic};
+use super::validate::{self, Origin, Range};
 use super::Failure;
 
 /// Spacing of the CSV trajectory, s (10 ms: about 700 rows for a drive, smooth enough to plot).
@@ -69,16 +70,14 @@ fn usage(msg: String) -> Failure {
     Failure::Usage(anyhow!(msg))
 }
 
-/// A finite quantity of dimension `dim` from option `what`.
-fn quantity(text: &str, dim: &Dimension, what: &str) -> Result<f64, Failure> {
-    let v = quantity_in(text.trim(), dim).map_err(|e| usage(format!("--{what}: {e}")))?;
-    if !v.is_finite() {
-        return Err(usage(format!("--{what}: `{text}` is not finite")));
-    }
-    Ok(v)
+/// A finite quantity of dimension `dim` from option `--what`, inside `range`.
+fn quantity(text: &str, dim: &Dimension, what: &str, range: &Range) -> Result<f64, Failure> {
+    let option = format!("--{what}");
+    let v = validate::quantity(text, dim, Origin::Option(&option))?;
+    range.check(v, Origin::Option(&option))
 }
 
-/// `n` comma-separated quantities.
+/// `n` comma-separated finite quantities.
 fn list<const N: usize>(text: &str, dim: &Dimension, what: &str) -> Result<[f64; N], Failure> {
     let parts: Vec<&str> = text.split(',').collect();
     if parts.len() != N {
@@ -86,9 +85,10 @@ fn list<const N: usize>(text: &str, dim: &Dimension, what: &str) -> Result<[f64;
             "--{what}: expected {N} comma-separated values, got `{text}`"
         )));
     }
+    let option = format!("--{what}");
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = quantity(p, dim, what)?;
+        *o = validate::quantity(p, dim, Origin::Option(&option))?;
     }
     Ok(out)
 }
@@ -103,52 +103,59 @@ struct Inputs {
 }
 
 fn inputs(a: &FlightArgs) -> Result<Inputs, Failure> {
-    let angle_dim = Dimension::NONE;
-    let i = Inputs {
-        speed: quantity(&a.ball_speed, &Dimension::VELOCITY, "ball-speed")?,
-        angle: quantity(&a.launch_angle, &angle_dim, "launch-angle")?,
-        azimuth: quantity(&a.azimuth, &angle_dim, "azimuth")?,
-        spin: quantity(&a.spin, &Dimension::FREQUENCY, "spin")?,
-        tilt: quantity(&a.spin_axis, &angle_dim, "spin-axis")?,
-    };
-    if i.speed <= 0.0 {
-        return Err(usage(format!(
-            "--ball-speed must be positive ({} m/s)",
-            i.speed
-        )));
-    }
-    let half_pi = std::f64::consts::FRAC_PI_2;
-    if !(i.angle > 0.0 && i.angle < half_pi) {
-        return Err(usage(format!(
-            "--launch-angle must be between 0 and 90 deg ({} deg)",
-            i.angle.to_degrees()
-        )));
-    }
-    if i.spin < 0.0 {
-        return Err(usage(format!(
-            "--spin is a rate and must not be negative ({} rad/s); use --spin-axis for its direction",
-            i.spin
-        )));
-    }
-    Ok(i)
+    let angle = Dimension::NONE;
+    Ok(Inputs {
+        speed: quantity(
+            &a.ball_speed,
+            &Dimension::VELOCITY,
+            "ball-speed",
+            &validate::BALL_SPEED,
+        )?,
+        angle: quantity(
+            &a.launch_angle,
+            &angle,
+            "launch-angle",
+            &validate::LAUNCH_ANGLE,
+        )?,
+        azimuth: quantity(&a.azimuth, &angle, "azimuth", &validate::TILT)?,
+        spin: quantity(&a.spin, &Dimension::FREQUENCY, "spin", &validate::SPIN)?,
+        tilt: quantity(&a.spin_axis, &angle, "spin-axis", &validate::TILT)?,
+    })
 }
 
 fn air(a: &FlightArgs) -> Result<Air, Failure> {
     let mut air = Air::default();
     if let Some(t) = &a.temperature {
-        air.temperature = quantity(t, &Dimension::TEMPERATURE, "temperature")?;
+        air.temperature = quantity(
+            t,
+            &Dimension::TEMPERATURE,
+            "temperature",
+            &validate::TEMPERATURE,
+        )?;
     }
     if let Some(p) = &a.pressure {
-        air.pressure = quantity(p, &Dimension::PRESSURE, "pressure")?;
+        air.pressure = quantity(p, &Dimension::PRESSURE, "pressure", &validate::PRESSURE)?;
     }
     if let Some(h) = &a.humidity {
-        air.humidity = quantity(h, &Dimension::NONE, "humidity")?;
+        air.humidity = quantity(h, &Dimension::NONE, "humidity", &validate::HUMIDITY)?;
     }
     if let Some(w) = &a.wind {
         air.wind = list::<3>(w, &Dimension::VELOCITY, "wind")?;
+        let speed = air.wind.iter().map(|c| c * c).sum::<f64>().sqrt();
+        validate::WIND.check(speed, Origin::Option("--wind (its magnitude)"))?;
     }
     if let Some(p) = &a.wind_profile {
         let [reference_height, roughness] = list::<2>(p, &Dimension::LENGTH, "wind-profile")?;
+        let height = Origin::Option("--wind-profile (reference height)");
+        validate::PROFILE_HEIGHT.check(reference_height, height)?;
+        let z0 = Origin::Option("--wind-profile (roughness length)");
+        validate::ROUGHNESS.check(roughness, z0)?;
+        if roughness >= reference_height {
+            return Err(usage(format!(
+                "--wind-profile: the roughness length ({roughness} m) must be below the \
+                 reference height ({reference_height} m)"
+            )));
+        }
         air.log_profile = Some(LogProfile {
             reference_height,
             roughness,

@@ -8,6 +8,7 @@ mod flight;
 mod output;
 mod simulate;
 mod swing;
+mod validate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

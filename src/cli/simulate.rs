@@ -5,12 +5,12 @@ use std::path::PathBuf;
 use anyhow::{anyhow, Context};
 use clap::Args;
 use fairway::format::SimulationDefaults;
-use fairway::model::Value;
 use fairway::pipeline::{compile_file_with, CompileOptions};
 use fairway::sim::{simulate, CompiledModel, OutputTimes, ParamSet, SimOptions, SolverChoice};
-use fairway::units::{quantity_in, Dimension};
+use fairway::units::Dimension;
 
 use super::output::{csv, summary, write_atomic};
+use super::validate::{self, file_value, quantity, Origin, ATOL, RTOL, SPAN};
 use super::{emit, loader, model_path, outln, redeclarations, Failure};
 
 /// Arguments of `fairway simulate`. Quantities accept units (`2s`, `10 ms`); a bare number
@@ -65,48 +65,46 @@ fn usage(e: anyhow::Error) -> Failure {
     Failure::Usage(e)
 }
 
-/// A quantity from the command line (`what` names the option) or the model file.
-fn quantity(text: &str, dim: &Dimension, what: &str) -> Result<f64, Failure> {
-    let v = quantity_in(text, dim).map_err(|e| usage(anyhow!("{what}: {e}")))?;
-    if !v.is_finite() {
-        return Err(usage(anyhow!("{what}: `{text}` is not finite")));
-    }
-    Ok(v)
-}
-
-fn file_value(v: &Value, dim: &Dimension, what: &str) -> Result<f64, Failure> {
-    match v {
-        Value::Number(x) => Ok(*x),
-        Value::Text(t) => {
-            quantity_in(&t.text, dim).map_err(|e| Failure::Run(anyhow!("{}: {what}: {e}", t.loc)))
-        }
-    }
-}
-
-/// Combines the model file's `[simulation]` defaults with the command line.
+/// Combines the model file's `[simulation]` defaults with the command line. Every value is
+/// checked where it was given ([`validate`]): a bad option exits 2 naming it, a bad file value
+/// exits 1 naming its file:line.
 fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failure> {
     let mut o = SimOptions::default();
     let time = Dimension::TIME;
+    let opt = |text: &str, name: &'static str| quantity(text, &time, Origin::Option(name));
+    let (mut start, mut end) = (None, None);
     if let Some(v) = &d.t_start {
-        o.t_start = file_value(v, &time, "t_start")?;
+        let (x, origin) = file_value(v, &time, "t_start")?;
+        (o.t_start, start) = (x, Some(origin));
     }
     if let Some(v) = &d.t_end {
-        o.t_end = file_value(v, &time, "t_end")?;
+        let (x, origin) = file_value(v, &time, "t_end")?;
+        (o.t_end, end) = (x, Some(origin));
     }
+    validate::time_span((o.t_start, start), (o.t_end, end))?;
+    let file_span = (o.t_start, o.t_end);
     if let Some(t) = &a.t_start {
-        o.t_start = quantity(t, &time, "--t-start")?;
+        (o.t_start, start) = (opt(t, "--t-start")?, Some(Origin::Option("--t-start")));
     }
     if let Some(t) = &a.t_end {
-        o.t_end = quantity(t, &time, "--t-end")?;
+        (o.t_end, end) = (opt(t, "--t-end")?, Some(Origin::Option("--t-end")));
     }
-    o.rtol = a
-        .rtol
-        .or(d.rtol.as_ref().map(|r| r.value))
-        .unwrap_or(o.rtol);
-    o.atol = a
-        .atol
-        .or(d.atol.as_ref().map(|r| r.value))
-        .unwrap_or(o.atol);
+    validate::time_span((o.t_start, start), (o.t_end, end))?;
+    if let Some(r) = &d.rtol {
+        o.rtol = RTOL.check(r.value, Origin::File("rtol", &r.loc))?;
+    }
+    if let Some(r) = a.rtol {
+        o.rtol = RTOL.check(r, Origin::Option("--rtol"))?;
+    }
+    if let Some(r) = &d.atol {
+        o.atol = ATOL.check(r.value, Origin::File("atol", &r.loc))?;
+    }
+    if let Some(r) = a.atol {
+        o.atol = ATOL.check(r, Origin::Option("--atol"))?;
+    }
+    for (name, tol) in &d.atol_of {
+        ATOL.check(*tol, Origin::File("atol_of", &name.loc))?;
+    }
     o.atol_of = d
         .atol_of
         .iter()
@@ -114,37 +112,45 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         .collect();
     o.output = OutputTimes::Interval((o.t_end - o.t_start) / 500.0);
     if let Some(v) = &d.output_interval {
-        o.output = OutputTimes::Interval(file_value(v, &time, "output_interval")?);
+        let (x, origin) = file_value(v, &time, "output_interval")?;
+        o.output = OutputTimes::Interval(SPAN.check(x, origin)?);
     }
     if let Some(ts) = &d.output_times {
-        let ts: Result<Vec<f64>, Failure> = ts
+        let ts = ts
             .iter()
             .map(|v| file_value(v, &time, "output_times"))
-            .collect();
-        o.output = OutputTimes::Times(ts?);
+            .collect::<Result<Vec<_>, _>>()?;
+        // Checked against the file's own span: a shorter --t-end drops the later times.
+        validate::output_times(&ts, file_span.0, file_span.1)?;
+        o.output = OutputTimes::Times(ts.iter().map(|&(t, _)| t).collect());
     }
     if let Some(i) = &a.interval {
-        o.output = OutputTimes::Interval(quantity(i, &time, "--interval")?);
+        let dt = opt(i, "--interval")?;
+        o.output = OutputTimes::Interval(SPAN.check(dt, Origin::Option("--interval"))?);
     }
     if let Some(ts) = &a.times {
-        let ts: Result<Vec<f64>, Failure> =
-            ts.iter().map(|t| quantity(t, &time, "--times")).collect();
-        o.output = OutputTimes::Times(ts?);
+        let ts = ts
+            .iter()
+            .map(|t| Ok((opt(t, "--times")?, Origin::Option("--times"))))
+            .collect::<Result<Vec<_>, Failure>>()?;
+        validate::output_times(&ts, o.t_start, o.t_end)?;
+        o.output = OutputTimes::Times(ts.iter().map(|&(t, _)| t).collect());
     }
     if let Some(on) = d.algebraic_error_test {
         o.algebraic_error_test = on;
     }
     if let Some(v) = &d.max_step {
-        o.max_step = Some(file_value(v, &time, "max_step")?);
+        let (x, origin) = file_value(v, &time, "max_step")?;
+        o.max_step = Some(SPAN.check(x, origin)?);
     }
     if let Some(m) = &a.max_step {
-        o.max_step = Some(quantity(m, &time, "--max-step")?);
+        let x = opt(m, "--max-step")?;
+        o.max_step = Some(SPAN.check(x, Origin::Option("--max-step"))?);
     }
     if let Some(s) = &d.solver {
         o.solver = SolverChoice::parse(&s.value).ok_or_else(|| {
-            Failure::Run(anyhow!(
-                "{}: unknown solver `{}` (auto, ida, cvode-bdf, cvode-adams)",
-                s.loc,
+            Origin::File("solver", &s.loc).fail(format!(
+                "unknown solver `{}` (auto, ida, cvode-bdf, cvode-adams)",
                 s.value
             ))
         })?;
@@ -155,25 +161,6 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
                 "--solver: unknown solver `{s}` (auto, ida, cvode-bdf, cvode-adams)"
             ))
         })?;
-    }
-    // Command-line values the simulator would reject are usage errors (exit 2), not run errors.
-    // (Quantities from the command line are finite, so `<=` covers every bad pair.)
-    if (a.t_start.is_some() || a.t_end.is_some()) && o.t_end <= o.t_start {
-        let what = if a.t_end.is_some() {
-            "--t-end"
-        } else {
-            "--t-start"
-        };
-        return Err(usage(anyhow!(
-            "{what}: the stop time ({} s) must be after the start time ({} s)",
-            o.t_end,
-            o.t_start
-        )));
-    }
-    for (what, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
-        if let Some(v) = v.filter(|v| *v <= 0.0 || !v.is_finite()) {
-            return Err(usage(anyhow!("{what}: must be positive and finite ({v})")));
-        }
     }
     Ok(o)
 }
@@ -191,11 +178,8 @@ pub(super) fn overrides<'m>(
         let name = name.trim();
         let k = out.id(name).map_err(|e| usage(anyhow!("--set: {e}")))?;
         let info = &model.params()[k];
-        let v = quantity(
-            value.trim(),
-            &info.dim,
-            &format!("--set {name} (unit {})", info.unit),
-        )?;
+        let what = format!("--set {name} (unit {})", info.unit);
+        let v = quantity(value, &info.dim, Origin::Option(&what))?;
         out.set(k, v).map_err(|e| usage(anyhow!("--set: {e}")))?;
     }
     Ok(out)
@@ -209,7 +193,8 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         redeclare: redeclarations(&a.redeclare)?,
         ..CompileOptions::default()
     };
-    let (file, model) = compile_file_with(&loader(), &path, &opts)?;
+    let (file, model) =
+        compile_file_with(&loader(), &path, &opts).map_err(validate::model_failure)?;
     for w in &model.report().warnings {
         eprintln!("warning: {w}");
     }

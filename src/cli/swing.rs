@@ -6,11 +6,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, Context};
 use clap::Args;
 use fairway::golf::swing::{self, csv_columns, Swing, SwingFile, SwingModel};
-use fairway::units::{quantity_in, Dimension};
+use fairway::units::Dimension;
 use serde_json::json;
 
 use super::output::write_atomic;
 use super::simulate::overrides;
+use super::validate::{self, Origin};
 use super::{emit, outln, Failure};
 
 /// Spacing of the recorded trajectory, s (1 ms: the downswing's last 0.1 s gets 100 samples;
@@ -50,13 +51,9 @@ pub struct SwingArgs {
 
 /// Runs `fairway swing`.
 pub fn run(a: &SwingArgs) -> Result<(), Failure> {
-    let t_end = quantity_in(a.t_end.trim(), &Dimension::TIME)
-        .map_err(|e| Failure::Usage(anyhow!("--t-end: {e}")))?;
-    if !(t_end.is_finite() && t_end > 0.0) {
-        return Err(Failure::Usage(anyhow!(
-            "--t-end must be positive ({t_end} s)"
-        )));
-    }
+    let option = Origin::Option("--t-end");
+    let t_end = validate::quantity(&a.t_end, &Dimension::TIME, option)?;
+    validate::SPAN.check(t_end, option)?;
     let file = match &a.swing {
         Some(p) => SwingFile::read(p)?,
         None => swing::table1()?,

@@ -22,13 +22,13 @@ use crate::model::{
 pub const MAX_USES_DEPTH: usize = 64;
 
 /// Simulation settings written in a model file; each value keeps its location so that a bad
-/// unit can be reported there.
+/// value (a unit, a range) can be reported there.
 #[derive(Clone, Debug, Default)]
 pub struct SimulationDefaults {
     /// Start time.
-    pub t_start: Option<Value>,
+    pub t_start: Option<Located<Value>>,
     /// Stop time.
-    pub t_end: Option<Value>,
+    pub t_end: Option<Located<Value>>,
     /// Relative tolerance.
     pub rtol: Option<Located<f64>>,
     /// Absolute tolerance.
@@ -38,11 +38,11 @@ pub struct SimulationDefaults {
     /// Solver name.
     pub solver: Option<Located<String>>,
     /// Output spacing.
-    pub output_interval: Option<Value>,
+    pub output_interval: Option<Located<Value>>,
     /// Explicit output times.
-    pub output_times: Option<Vec<Value>>,
+    pub output_times: Option<Vec<Located<Value>>>,
     /// Largest step.
-    pub max_step: Option<Value>,
+    pub max_step: Option<Located<Value>>,
     /// Whether to solve explicit equations symbolically.
     pub solve_explicit: Option<bool>,
     /// Whether IDA's error test includes the algebraic unknowns.
@@ -280,6 +280,17 @@ fn value(source: &Arc<SourceFile>, v: &Spanned<toml::Value>) -> Result<Value, Fo
     value_at(source, v.span(), v.get_ref())
 }
 
+/// A value with the location of its first character.
+fn located_value(
+    source: &Arc<SourceFile>,
+    v: &Spanned<toml::Value>,
+) -> Result<Located<Value>, FormatError> {
+    Ok(Located::new(
+        value(source, v)?,
+        Location::in_file(source, v.span().start),
+    ))
+}
+
 fn value_at(
     source: &Arc<SourceFile>,
     span: std::ops::Range<usize>,
@@ -490,7 +501,8 @@ fn simulation_defaults(
     source: &Arc<SourceFile>,
     s: &SimulationSchema,
 ) -> Result<SimulationDefaults, FormatError> {
-    let v = |x: &Option<Spanned<toml::Value>>| x.as_ref().map(|x| value(source, x)).transpose();
+    let v =
+        |x: &Option<Spanned<toml::Value>>| x.as_ref().map(|x| located_value(source, x)).transpose();
     let f = |x: &Option<Spanned<f64>>| {
         x.as_ref()
             .map(|x| Located::new(*x.get_ref(), Location::in_file(source, x.span().start)))
@@ -509,7 +521,7 @@ fn simulation_defaults(
         output_times: s
             .output_times
             .as_ref()
-            .map(|ts| ts.iter().map(|t| value(source, t)).collect())
+            .map(|ts| ts.iter().map(|t| located_value(source, t)).collect())
             .transpose()?,
         max_step: v(&s.max_step)?,
         solve_explicit: s.solve_explicit,

@@ -179,7 +179,7 @@ impl FlightModel {
         };
         options.rtol = sim.rtol.as_ref().map_or(options.rtol, |r| r.value);
         options.atol = sim.atol.as_ref().map_or(options.atol, |a| a.value);
-        options.t_end = match &sim.t_end {
+        options.t_end = match sim.t_end.as_ref().map(|v| &v.value) {
             Some(Value::Number(t)) => *t,
             Some(Value::Text(t)) => quantity_in(&t.text, &Dimension::TIME)
                 .map_err(|e| internal(format!("t_end `{}`: {e}", t.text)))?,
