@@ -112,6 +112,7 @@ pub fn stop_reason(r: StopReason) -> &'static str {
         StopReason::RoundoffLimited => "RoundoffLimited",
         StopReason::ForcedStop => "ForcedStop",
         StopReason::Failure => "Failure",
+        StopReason::Interrupted => "Interrupted",
     }
 }
 

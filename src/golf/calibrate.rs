@@ -41,6 +41,8 @@
 mod penalty;
 pub mod trackman;
 
+use std::ops::ControlFlow;
+
 use crate::optimize::{
     self, Bound, Budget, GlobalAlgorithm, GlobalPass, LocalAlgorithm, LocalPass, OptimizeError,
 };
@@ -480,27 +482,39 @@ impl Calibration {
         start: &[f64; N_PARAMS],
         settings: &FitSettings,
     ) -> Result<Fit, CalibrateError> {
+        self.fit_controlled(start, settings, |_| ControlFlow::Continue(()))
+    }
+
+    /// [`Self::fit`], calling `observer` after every evaluation (progress reports) and stopping
+    /// early, with the best point so far, when it returns [`ControlFlow::Break`] (a Ctrl-C; the
+    /// fit's passes then report [`optimize::StopReason::Interrupted`]).
+    pub fn fit_controlled(
+        &self,
+        start: &[f64; N_PARAMS],
+        settings: &FitSettings,
+        observer: impl FnMut(&optimize::Evaluation) -> ControlFlow<()>,
+    ) -> Result<Fit, CalibrateError> {
         let bounds = settings.bounds.map(|p| Bound::new(p.lower, p.upper));
         let objective = |x: &[f64]| match <&[f64; N_PARAMS]>::try_from(x) {
             Ok(v) => self.objective(v, settings.sigma_rel),
             Err(_) => FAILED_OBJECTIVE,
         };
-        let search = optimize::fit(objective, start, &bounds, &settings.optimizer()).map_err(
-            |e| match e {
-                OptimizeError::StartOutsideBounds {
-                    index,
-                    value,
-                    lower,
-                    upper,
-                } => CalibrateError::BadParameters {
-                    what: format!(
-                        "{} = {value} is outside [{lower}, {upper}]",
-                        settings.bounds[index].name
-                    ),
-                },
-                e => CalibrateError::Optimize(e),
-            },
-        )?;
+        let search =
+            optimize::fit_controlled(objective, start, &bounds, &settings.optimizer(), observer)
+                .map_err(|e| match e {
+                    OptimizeError::StartOutsideBounds {
+                        index,
+                        value,
+                        lower,
+                        upper,
+                    } => CalibrateError::BadParameters {
+                        what: format!(
+                            "{} = {value} is outside [{lower}, {upper}]",
+                            settings.bounds[index].name
+                        ),
+                    },
+                    e => CalibrateError::Optimize(e),
+                })?;
         Ok(Fit {
             values: std::array::from_fn(|i| search.x[i]),
             objective: search.value,

@@ -33,6 +33,8 @@
 //! with the \[P] values set through parameter overrides (dependent parameters, e.g. the address
 //! wrist angle from `z_face_address`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
 
+use std::ops::ControlFlow;
+
 use serde::Serialize;
 
 use crate::optimize::{
@@ -535,27 +537,39 @@ impl SwingCalibration {
         start: &[f64; N_PARAMS],
         settings: &FitSettings,
     ) -> Result<Fit, SwingCalibrateError> {
+        self.fit_controlled(start, settings, |_| ControlFlow::Continue(()))
+    }
+
+    /// [`Self::fit`], calling `observer` after every evaluation (progress reports) and stopping
+    /// early, with the best point so far, when it returns [`ControlFlow::Break`] (a Ctrl-C; the
+    /// fit's passes then report [`optimize::StopReason::Interrupted`]).
+    pub fn fit_controlled(
+        &self,
+        start: &[f64; N_PARAMS],
+        settings: &FitSettings,
+        observer: impl FnMut(&optimize::Evaluation) -> ControlFlow<()>,
+    ) -> Result<Fit, SwingCalibrateError> {
         let bounds = PARAMETERS.map(|p| Bound::new(p.lower, p.upper));
         let objective = |x: &[f64]| match <&[f64; N_PARAMS]>::try_from(x) {
             Ok(v) => self.objective(v, &settings.sigmas),
             Err(_) => FAILED_OBJECTIVE,
         };
-        let search = optimize::fit(objective, start, &bounds, &settings.optimizer()).map_err(
-            |e| match e {
-                OptimizeError::StartOutsideBounds {
-                    index,
-                    value,
-                    lower,
-                    upper,
-                } => SwingCalibrateError::BadInput {
-                    what: format!(
-                        "{} = {value} is outside [{lower}, {upper}]",
-                        PARAMETERS[index].name
-                    ),
-                },
-                e => SwingCalibrateError::Optimize(e),
-            },
-        )?;
+        let search =
+            optimize::fit_controlled(objective, start, &bounds, &settings.optimizer(), observer)
+                .map_err(|e| match e {
+                    OptimizeError::StartOutsideBounds {
+                        index,
+                        value,
+                        lower,
+                        upper,
+                    } => SwingCalibrateError::BadInput {
+                        what: format!(
+                            "{} = {value} is outside [{lower}, {upper}]",
+                            PARAMETERS[index].name
+                        ),
+                    },
+                    e => SwingCalibrateError::Optimize(e),
+                })?;
         Ok(Fit {
             values: std::array::from_fn(|i| search.x[i]),
             objective: search.value,

@@ -24,9 +24,13 @@
 //! as the calibrations do. A panic in the objective stops the fit with
 //! [`OptimizeError::Panicked`]; it never unwinds through NLopt's C code.
 //!
-//! # Observing
+//! # Observing and stopping early
 //! [`fit_observed`] calls an observer after every evaluation ([`Evaluation`]: the pass, the
 //! point, the value), for logs and convergence plots; [`fit`] is it without one.
+//! [`fit_controlled`]'s observer also decides whether to go on: [`ControlFlow::Break`] (a
+//! Ctrl-C, a time limit of the caller's) ends the fit after that evaluation with the best point
+//! so far, the pass it happened in and every later one reporting [`StopReason::Interrupted`]
+//! ([`Fit::interrupted`]).
 //!
 //! Only `nlopt_pass` touches the `nlopt` crate.
 
@@ -36,6 +40,7 @@ pub mod settings;
 mod tests;
 
 use std::fmt;
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -117,6 +122,9 @@ pub enum StopReason {
     ForcedStop,
     /// NLopt's generic failure; its best point stands.
     Failure,
+    /// The observer of [`fit_controlled`] asked to stop during this pass or before it (a pass
+    /// that never started has 0 evaluations); the best point so far stands.
+    Interrupted,
 }
 
 /// What one pass did.
@@ -149,6 +157,13 @@ pub struct Fit {
     pub failures: usize,
     /// Wall time, s.
     pub seconds: f64,
+}
+
+impl Fit {
+    /// Whether the fit was stopped early by its observer ([`fit_controlled`]).
+    pub fn interrupted(&self) -> bool {
+        self.global.stop == StopReason::Interrupted || self.local.stop == StopReason::Interrupted
+    }
 }
 
 /// One evaluation, as [`fit_observed`]'s observer sees it.
@@ -246,11 +261,29 @@ pub fn fit(
 /// # Errors
 /// As [`fit`].
 pub fn fit_observed(
-    mut objective: impl FnMut(&[f64]) -> f64,
+    objective: impl FnMut(&[f64]) -> f64,
     start: &[f64],
     bounds: &[Bound],
     settings: &Settings,
     mut observer: impl FnMut(&Evaluation),
+) -> Result<Fit, OptimizeError> {
+    fit_controlled(objective, start, bounds, settings, |e| {
+        observer(e);
+        ControlFlow::Continue(())
+    })
+}
+
+/// [`fit`], calling `observer` after every evaluation and stopping early when it returns
+/// [`ControlFlow::Break`] (see the module docs).
+///
+/// # Errors
+/// As [`fit`].
+pub fn fit_controlled(
+    mut objective: impl FnMut(&[f64]) -> f64,
+    start: &[f64],
+    bounds: &[Bound],
+    settings: &Settings,
+    mut observer: impl FnMut(&Evaluation) -> ControlFlow<()>,
 ) -> Result<Fit, OptimizeError> {
     check(start, bounds, settings)?;
     let began = Instant::now();
@@ -280,7 +313,9 @@ pub fn fit_observed(
         initial_step: None,
         seed: Some(settings.seed),
     };
-    let (global, seeded) = if g.budget.max_evals == 0 {
+    let (global, seeded) = if ev.stopped {
+        (interrupted(kept.value), false)
+    } else if g.budget.max_evals == 0 {
         (skipped(kept.value), false)
     } else {
         let (stop, evaluations) = run_pass(&mut ev, Pass::Global, &spec, &bx, &mut kept, false)?;
@@ -317,7 +352,9 @@ pub fn fit_observed(
         // algorithm would repeat too.
         seed: (!seeded).then_some(settings.seed),
     };
-    let local = if l.budget.max_evals == 0 {
+    let local = if ev.stopped {
+        interrupted(kept.value)
+    } else if l.budget.max_evals == 0 {
         skipped(kept.value)
     } else {
         let (stop, evaluations) = run_pass(&mut ev, Pass::Local, &spec, &bx, &mut kept, true)?;
@@ -349,6 +386,15 @@ fn skipped(value: f64) -> PassReport {
     }
 }
 
+/// A pass that did not start because the observer had asked to stop.
+fn interrupted(value: f64) -> PassReport {
+    PassReport {
+        stop: StopReason::Interrupted,
+        evaluations: 0,
+        value,
+    }
+}
+
 /// The box as NLopt takes it.
 struct BoxBounds {
     lower: Vec<f64>,
@@ -375,6 +421,11 @@ fn run_pass(
     let before = ev.evaluations;
     let mut trial = kept.x.clone();
     let (stop, value) = nlopt_pass::run(ev, spec, &bx.lower, &bx.upper, &mut trial)?;
+    let stop = if ev.stopped {
+        StopReason::Interrupted
+    } else {
+        stop
+    };
     if value < kept.value || (ties_win && value == kept.value) {
         kept.x = trial;
         kept.value = value;

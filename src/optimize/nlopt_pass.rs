@@ -5,8 +5,13 @@
 //! NLopt calls the objective from C. A panic there must not unwind through C frames (Rust aborts
 //! the process when it tries), so [`Evaluator::evaluate`] catches it, records its message,
 //! answers every later call with the failure value without evaluating, and the pass reports
-//! [`OptimizeError::Panicked`] once NLopt has returned.
+//! [`OptimizeError::Panicked`] once NLopt has returned. An observer that asks to stop
+//! ([`ControlFlow::Break`]) is handled the same way without the error: the `nlopt` crate gives
+//! the objective no handle to call NLopt's force-stop with, so every later call is answered
+//! with the failure value at once, NLopt runs out its (now instantaneous) budget or converges on
+//! the flat answers, and its best point is one evaluated before the stop.
 
+use std::ops::ControlFlow;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use nlopt::{Algorithm, FailState, Nlopt, SuccessState, Target};
@@ -17,7 +22,7 @@ use super::{Evaluation, OptimizeError, Pass, StopReason};
 /// Counts, screens and observes every evaluation of a fit, across its passes.
 pub(super) struct Evaluator<'a> {
     objective: &'a mut dyn FnMut(&[f64]) -> f64,
-    observer: &'a mut dyn FnMut(&Evaluation),
+    observer: &'a mut dyn FnMut(&Evaluation) -> ControlFlow<()>,
     failure_value: f64,
     /// The pass being run (reported to the observer).
     pub pass: Pass,
@@ -27,12 +32,14 @@ pub(super) struct Evaluator<'a> {
     pub failures: usize,
     /// The message of a panic of the objective or the observer, once one happened.
     pub panic: Option<String>,
+    /// Whether the observer asked to stop.
+    pub stopped: bool,
 }
 
 impl<'a> Evaluator<'a> {
     pub fn new(
         objective: &'a mut dyn FnMut(&[f64]) -> f64,
-        observer: &'a mut dyn FnMut(&Evaluation),
+        observer: &'a mut dyn FnMut(&Evaluation) -> ControlFlow<()>,
         failure_value: f64,
     ) -> Self {
         Self {
@@ -43,12 +50,13 @@ impl<'a> Evaluator<'a> {
             evaluations: 0,
             failures: 0,
             panic: None,
+            stopped: false,
         }
     }
 
     /// The objective at `x`, a non-finite value replaced by the failure value.
     pub fn evaluate(&mut self, x: &[f64]) -> f64 {
-        if self.panic.is_some() {
+        if self.panic.is_some() || self.stopped {
             return self.failure_value;
         }
         let index = self.evaluations;
@@ -56,19 +64,20 @@ impl<'a> Evaluator<'a> {
             let raw = (self.objective)(x);
             let failed = !raw.is_finite();
             let value = if failed { self.failure_value } else { raw };
-            (self.observer)(&Evaluation {
+            let flow = (self.observer)(&Evaluation {
                 pass: self.pass,
                 index,
                 x,
                 value,
                 failed,
             });
-            (value, failed)
+            (value, failed, flow.is_break())
         }));
         self.evaluations += 1;
         match result {
-            Ok((value, failed)) => {
+            Ok((value, failed, stop)) => {
                 self.failures += usize::from(failed);
+                self.stopped |= stop;
                 value
             }
             Err(payload) => {

@@ -260,3 +260,50 @@ fn bad_input_is_named() {
         })
     ));
 }
+
+/// An observer that breaks after 30 evaluations stops the fit there: the best point so far is
+/// kept, the pass it happened in and the later one say `Interrupted`, and NLopt's remaining
+/// calls do not reach the objective.
+#[test]
+fn an_observer_that_breaks_stops_the_fit_with_the_best_point_so_far() {
+    let mut calls = 0;
+    let mut best = f64::INFINITY;
+    let f = fit_controlled(
+        |x: &[f64]| {
+            calls += 1;
+            rastrigin(x)
+        },
+        &[1.5, 1.5, 1.5],
+        &bounds3(),
+        &settings(400, 200, 3),
+        |e| {
+            best = best.min(e.value);
+            if e.index + 1 >= 30 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        },
+    )
+    .unwrap();
+    assert_eq!(calls, 30);
+    assert_eq!(f.evaluations, 30);
+    assert!(f.interrupted());
+    assert_eq!(f.global.stop, StopReason::Interrupted);
+    assert_eq!(f.local.stop, StopReason::Interrupted);
+    assert_eq!(f.local.evaluations, 0);
+    assert_eq!(f.value, best);
+    assert_eq!(rastrigin(&f.x), best);
+    // Breaking at the start's evaluation runs no pass at all.
+    let f = fit_controlled(
+        rastrigin,
+        &[1.5, 1.5, 1.5],
+        &bounds3(),
+        &settings(400, 200, 3),
+        |_| ControlFlow::Break(()),
+    )
+    .unwrap();
+    assert_eq!((f.evaluations, f.global.evaluations), (1, 0));
+    assert_eq!(f.x, vec![1.5, 1.5, 1.5]);
+    assert!(f.interrupted());
+}
