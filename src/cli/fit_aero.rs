@@ -16,7 +16,8 @@ use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
 use fairway::sim::ParamSet;
 use serde_json::{json, Value};
 
-use super::{emit, outln, stop_reason, Failure};
+use super::progress::Progress;
+use super::{emit, interrupt, outln, stop_reason, Failure};
 
 /// The data file shipped with the project, also built into the binary so the command works
 /// from any directory.
@@ -99,7 +100,12 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
             } else {
                 calibrate::SMITS_SMITH_START
             };
-            cal.fit(&settings.clamp(&start), &settings)?
+            let budget = 1 + u64::from(a.global_evals) + u64::from(a.local_evals);
+            let mut progress = Progress::new("fit-aero", budget, interrupt::requested);
+            interrupt::install();
+            let f = cal.fit_controlled(&settings.clamp(&start), &settings, |e| progress.observe(e));
+            progress.finish();
+            f?
         })
     };
     let mut rows = Vec::new();
@@ -128,7 +134,19 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
     } else {
         text_report(&committed, fit.as_ref(), &rows, &settings)
     };
-    emit(&text)
+    emit(&text)?;
+    match &fit {
+        Some(f) if f.search.interrupted() => Err(interrupted(f.search.evaluations)),
+        _ => Ok(()),
+    }
+}
+
+/// The failure of a fit stopped by Ctrl-C, after its report (the best point so far) is out.
+pub(super) fn interrupted(evaluations: usize) -> Failure {
+    Failure::Run(anyhow::anyhow!(
+        "interrupted (Ctrl-C) after {evaluations} evaluations: the report above is the best \
+         point found so far"
+    ))
 }
 
 /// Reads the data file (or the built-in copy); errors name the file and line.

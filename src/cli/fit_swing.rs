@@ -13,7 +13,9 @@ use fairway::golf::swing_calibrate::{
 };
 use serde_json::{json, Value};
 
-use super::{emit, outln, stop_reason, Failure};
+use super::fit_aero::interrupted;
+use super::progress::Progress;
+use super::{emit, interrupt, outln, stop_reason, Failure};
 
 /// Arguments of `fairway fit-swing`.
 #[derive(Debug, Args)]
@@ -59,7 +61,12 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
         } else {
             cal::PRE_CALIBRATION_START
         };
-        let f = calibration.fit(&cal::clamp(&start), &settings)?;
+        let budget = 1 + u64::from(a.evals) + u64::from(a.global_evals);
+        let mut progress = Progress::new("fit-swing", budget, interrupt::requested);
+        interrupt::install();
+        let f = calibration.fit_controlled(&cal::clamp(&start), &settings, |e| progress.observe(e));
+        progress.finish();
+        let f = f?;
         let after = calibration.evaluate(&f.values)?;
         Some((f, after))
     };
@@ -69,7 +76,11 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
     } else {
         text_report(&committed, &before, fit.as_ref(), &settings)
     };
-    emit(&text)
+    emit(&text)?;
+    match &fit {
+        Some((f, _)) if f.search.interrupted() => Err(interrupted(f.search.evaluations)),
+        _ => Ok(()),
+    }
 }
 
 /// A value in the unit the docs use (degrees for the spine tilt, ms for τ_act, mm for heights).
