@@ -74,10 +74,7 @@ fn flight_inputs_must_be_inside_the_models_range() {
     assert_fails(
         &with(&["--spin", "1e9rpm"]),
         2,
-        &[
-            "--spin: 1e9 rpm is outside [0 rpm, 15000 rpm]",
-            "TrackMan",
-        ],
+        &["--spin: 1e9 rpm is outside [0 rpm, 15000 rpm]", "TrackMan"],
     );
     assert_fails(
         &with(&["--spin", "2000rpm", "--temperature", "60degC"]),
