@@ -25,6 +25,10 @@ struct Target {
     options: &'static [(&'static str, &'static str)],
 }
 
+/// Options whose bad values are only found after compiling the golfer (about a second in a
+/// release build, far more in a debug one) get this shorter list instead of [`BAD`].
+const SLOW_BAD: &[&str] = &["", "g", "nope=1", "=", "H=abc", "H=3 kg"];
+
 const FLIGHT_BASE: &[&str] = &[
     "flight",
     "--ball-speed",
@@ -180,7 +184,8 @@ fn check(target: &Target, option: &str, names: &str, value: &str) -> Result<(), 
 fn every_known_bad_value_of_every_option_exits_2_naming_the_option() {
     for target in TARGETS {
         for &(option, names) in target.options {
-            for &value in BAD {
+            let slow = target.base[0] == "swing" && option == "--set";
+            for &value in if slow { SLOW_BAD } else { BAD } {
                 if accepted(option, value) {
                     continue;
                 }

@@ -201,16 +201,20 @@ fn simulation_section_errors_name_file_line_and_key() {
 #[test]
 fn ctrl_c_during_a_fit_prints_the_best_point_so_far() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_fairway"))
-        .args(["fit-aero", "--global-evals", "100000"])
+        .args(["fit-aero", "--global-evals", "1000"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("start fit-aero");
     let stderr = child.stderr.take().expect("stderr");
     let mut lines = BufReader::new(stderr).lines();
-    // The first progress line (stderr is not a terminal: a line every tenth of the budget) is
-    // too far off; wait a moment of fitting instead.
-    std::thread::sleep(std::time::Duration::from_secs(2));
+    // stderr is not a terminal: a progress line at every tenth of the budget. The first one
+    // says the fit is under way.
+    let first = lines.next().expect("a progress line").expect("UTF-8");
+    assert!(
+        first.starts_with("fit-aero: ") && first.contains(" evaluations, best "),
+        "{first}"
+    );
     let status = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()

@@ -72,6 +72,7 @@ struct Row {
 
 /// Runs `fairway fit-aero`.
 pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
+    interrupt::install();
     super::validate::budgets(
         &[
             ("--global-evals", a.global_evals),
@@ -102,7 +103,6 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
             };
             let budget = 1 + u64::from(a.global_evals) + u64::from(a.local_evals);
             let mut progress = Progress::new("fit-aero", budget, interrupt::requested);
-            interrupt::install();
             let f = cal.fit_controlled(&settings.clamp(&start), &settings, |e| progress.observe(e));
             progress.finish();
             f?

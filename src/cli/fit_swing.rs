@@ -41,6 +41,7 @@ pub struct FitSwingArgs {
 
 /// Runs `fairway fit-swing`.
 pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
+    interrupt::install();
     super::validate::budgets(
         &[("--evals", a.evals), ("--global-evals", a.global_evals)],
         a.no_fit,
@@ -63,7 +64,6 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
         };
         let budget = 1 + u64::from(a.evals) + u64::from(a.global_evals);
         let mut progress = Progress::new("fit-swing", budget, interrupt::requested);
-        interrupt::install();
         let f = calibration.fit_controlled(&cal::clamp(&start), &settings, |e| progress.observe(e));
         progress.finish();
         let f = f?;
