@@ -189,3 +189,40 @@ fn chains_at_the_limits_still_work() {
         "{stdout}"
     );
 }
+
+/// Long chains of equations (`y_i = sin(y_{i-1})`, which solving and substitution turn into
+/// one expression 3000 levels deep) and of parameter values (`p_i = sin(p_{i-1})`) are not
+/// bounded by a limit: substitution, differentiation, printing and compilation walk the
+/// expression arena without recursion, so they compile and run.
+#[test]
+fn deep_chains_of_equations_and_parameters_compile_and_run() {
+    const N: usize = 3000;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut text = String::from("model = \"A\"\n[component.A]\n");
+    text.push_str("variables.x = { unit = \"1\", start = 1 }\n");
+    text.push_str("parameters.k = { unit = \"1/s\", value = 1 }\n");
+    text.push_str("parameters.p0 = { unit = \"1\", value = 1 }\n");
+    for i in 1..N {
+        text.push_str(&format!(
+            "parameters.p{i} = {{ unit = \"1\", value = \"sin(p{})\" }}\n",
+            i - 1
+        ));
+    }
+    for i in 0..N {
+        text.push_str(&format!("variables.y{i} = {{ unit = \"1\" }}\n"));
+    }
+    let mut eqs = vec![
+        format!("der(x) = -k*p{}*y{}", N - 1, N - 1),
+        "y0 = x + 1".to_string(),
+    ];
+    eqs.extend((1..N).map(|i| format!("y{i} = sin(y{})", i - 1)));
+    let quoted: Vec<String> = eqs.iter().map(|e| format!("\"{e}\"")).collect();
+    text.push_str(&format!("equations = [\n{}\n]\n", quoted.join(",\n")));
+    text.push_str("[simulation]\nt_end = 0.01\n");
+    let path = write(dir.path(), "chain.toml", &text);
+    let out = fairway(&["simulate", path.to_str().expect("UTF-8 path")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains(&format!("y{} = ", N - 1)), "{stdout}");
+}
