@@ -15,9 +15,6 @@
 //!   reads, so a loop (an optimizer pass, say) can stop at its next iteration and print a summary;
 //!   a second Ctrl-C exits as above.
 
-// Until every long command uses all of it (fit-aero and fit-swing adopt `Cooperative`).
-#![allow(dead_code)]
-
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
@@ -94,11 +91,6 @@ impl TempGuard {
             path: path.to_path_buf(),
             done: false,
         }
-    }
-
-    /// The temporary file's path.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// Runs `finish` (the rename of the temporary file onto its target) while the Ctrl-C handler

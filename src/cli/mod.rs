@@ -7,9 +7,11 @@ mod fit_swing;
 mod flight;
 pub mod interrupt;
 mod output;
+mod progress;
 mod recording;
 mod simulate;
 mod swing;
+mod validate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -113,6 +115,7 @@ pub fn stop_reason(r: StopReason) -> &'static str {
         StopReason::RoundoffLimited => "RoundoffLimited",
         StopReason::ForcedStop => "ForcedStop",
         StopReason::Failure => "Failure",
+        StopReason::Interrupted => "Interrupted",
     }
 }
 
