@@ -33,6 +33,9 @@ pub(super) struct Causal {
     pub torn: usize,
     /// Largest block.
     pub largest_block: usize,
+    /// Per block in solve order: its equations (positions in `Aliased::residuals`) and its
+    /// unknowns (for the source table that explains run-time faults).
+    pub order: Vec<(Vec<usize>, Vec<Symbol>)>,
 }
 
 /// Walks `blocks` in order over the residuals of `a`.
@@ -44,6 +47,7 @@ pub(super) fn causalize(a: &mut Aliased, blocks: &Blocks, opts: ReduceOptions) -
         blocks: Vec::with_capacity(blocks.0.len()),
         torn: 0,
         largest_block: 0,
+        order: Vec::with_capacity(blocks.0.len()),
     };
     for b in &blocks.0 {
         // Each equation as written (aliases replaced) and with the earlier blocks' solutions
@@ -92,6 +96,8 @@ pub(super) fn causalize(a: &mut Aliased, blocks: &Blocks, opts: ReduceOptions) -
             tearing: torn.iter().map(pretty).collect(),
         });
         c.largest_block = c.largest_block.max(b.eqs.len());
+        c.order
+            .push((b.eqs.iter().map(|e| e.index()).collect(), unknowns));
     }
     c
 }

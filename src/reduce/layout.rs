@@ -10,9 +10,11 @@ use std::collections::HashMap;
 
 use super::alias::{alias_substitute, Aliased, Aliases};
 use super::causalize::Causal;
+use super::error::NamedEq;
 use super::error::ReduceError;
 use super::ids::{EventId, FlatVarId, Names, ParamInfo, ParamTable, SlotId, Table, TypedIndex};
 use super::report::{StructureReport, Verdict, Warning};
+use super::sources::{SourceInput, SourceTable};
 use super::system::{ReducedEvent, ReducedSystem, SlotExpr};
 use crate::expr::{ExprArena, ExprId, Symbol};
 use crate::flatten::FlatVar;
@@ -153,6 +155,7 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         .collect();
     let events = events(&mut a, &c, &layout, &mut relabel)?;
     let warnings = warnings(&a);
+    let sources = source_table(&a, &c, &layout, &starts);
 
     // Every derivative solved and nothing algebraic kept: an explicit ODE.
     let ode = c.kept_algebraic.is_empty() && rhs.len() == layout.n_states;
@@ -211,7 +214,68 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         param_values: flat.params.iter().map(|p| SlotExpr::new(p.value)).collect(),
         events,
         report,
+        sources,
         arena: flat.arena,
+    })
+}
+
+/// The equations, parameter values and start values as written, for naming the cause of a
+/// run-time fault (see [`SourceTable`]).
+fn source_table(a: &Aliased, c: &Causal, layout: &Layout, starts: &[SlotExpr]) -> SourceTable {
+    let flat = &a.flat;
+    let n = flat.vars.len();
+    let rep: Vec<(u32, f64)> = (0..n)
+        .map(|v| {
+            let (r, sign) = a.aliases.find(FlatVarId::from_index(v));
+            (r.index() as u32, sign)
+        })
+        .collect();
+    let state_slot = (0..n)
+        .map(|v| {
+            let v = FlatVarId::from_index(v);
+            layout.slot(v).filter(|_| a.is_state[v.index()])
+        })
+        .collect();
+    let blocks = c
+        .order
+        .iter()
+        .map(|(eqs, unknowns)| {
+            let eqs = eqs
+                .iter()
+                .map(|&r| {
+                    let k = a.residuals[r].equation;
+                    let eq = &flat.equations[k];
+                    let named = NamedEq {
+                        describe: eq.describe(),
+                        loc: eq.loc.clone(),
+                    };
+                    (eq.lhs, eq.rhs, named)
+                })
+                .collect();
+            (eqs, unknowns.clone())
+        })
+        .collect();
+    SourceTable::new(SourceInput {
+        arena: &flat.arena,
+        var_names: flat.vars.iter().map(|v| v.name.clone()).collect(),
+        param_names: flat.params.iter().map(|p| p.name.clone()).collect(),
+        rep,
+        state_slot,
+        blocks,
+        params: flat
+            .params
+            .iter()
+            .map(|p| (p.name.clone(), p.value, p.loc.clone()))
+            .collect(),
+        starts: layout
+            .order
+            .iter()
+            .zip(starts)
+            .map(|(&v, s)| {
+                let var = &flat.vars[v.index()];
+                (var.name.clone(), s.id(), var.loc.clone())
+            })
+            .collect(),
     })
 }
 

@@ -33,6 +33,7 @@ mod ids;
 mod layout;
 mod loops;
 mod report;
+mod sources;
 mod system;
 
 use crate::flatten::FlatModel;
@@ -40,6 +41,7 @@ use crate::flatten::FlatModel;
 pub use error::{NamedEq, NamedVar, ReduceError};
 pub use ids::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use report::{BlockReport, StructureReport, Verdict, Warning};
+pub use sources::{Culprit, FailedOperation, FlatPoint, NamedValue, Problem, SourceTable};
 pub use system::{ReducedEvent, ReducedSystem, SlotExpr, SystemTables};
 
 /// Options of the simplification.

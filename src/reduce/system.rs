@@ -5,6 +5,7 @@ use crate::expr::{CmpOp, ExprArena, ExprId};
 
 use super::ids::{EventId, FlatVarId, Names, ParamTable, SlotId, Table};
 use super::report::StructureReport;
+use super::sources::SourceTable;
 
 /// An expression on the integrator's layout: its `Var(i)` is `y[i]` of [`SlotId`] `i`,
 /// `Der(i)` is `y'[i]`, `Param(k)` is `p[k]`, `Time` is `t`. Parameter values and start values,
@@ -61,6 +62,7 @@ pub struct ReducedSystem {
     pub(super) param_values: Vec<SlotExpr>,
     pub(super) events: Table<EventId, ReducedEvent>,
     pub(super) report: StructureReport,
+    pub(super) sources: SourceTable,
 }
 
 /// The tables of a [`ReducedSystem`] that outlive compilation (see `sim::CompiledModel`).
@@ -78,6 +80,8 @@ pub struct SystemTables {
     pub params: ParamTable,
     /// What the reduction did.
     pub report: StructureReport,
+    /// The equations as written, to explain run-time faults.
+    pub sources: SourceTable,
 }
 
 impl ReducedSystem {
@@ -170,6 +174,7 @@ impl ReducedSystem {
             vars: self.vars,
             params: self.params,
             report: self.report,
+            sources: self.sources,
         }
     }
 }

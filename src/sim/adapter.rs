@@ -22,6 +22,69 @@ pub struct Inputs {
     pub modes: Vec<bool>,
     /// Evaluator scratch.
     pub ws: Workspace,
+    /// The last evaluation that was not finite (or, while tracing, the last residual
+    /// evaluation), kept so that a failure can be explained in the model's names.
+    pub fault: FaultPoint,
+}
+
+/// Which evaluation a [`FaultPoint`] comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evaluation {
+    /// The residual (IDA).
+    Residual,
+    /// The right-hand side (CVODE).
+    Rhs,
+    /// The Jacobian.
+    Jacobian,
+    /// The root functions (event conditions).
+    Roots,
+}
+
+/// Where an evaluation was not finite: time, state, derivative and modes, copied into buffers
+/// sized once (recording never allocates, so the callbacks stay allocation-free).
+///
+/// A non-finite value from a too-large trial step is normal (the integrator retries with a
+/// smaller one), so recording is not failing: the simulator reads the point only when the
+/// integrator gives up.
+#[derive(Clone, Debug)]
+pub struct FaultPoint {
+    /// Which evaluation, `None` while nothing was recorded.
+    pub what: Option<Evaluation>,
+    /// Time, s.
+    pub t: f64,
+    /// State, shape `[n_y]`.
+    pub y: Vec<f64>,
+    /// Derivative, shape `[n_y]` (the implicit form only; zeros for the explicit one).
+    pub yp: Vec<f64>,
+    /// Held modes, shape `[n_crossings]`.
+    pub modes: Vec<bool>,
+    /// While true, every residual evaluation is recorded (finite or not): consistent
+    /// initialisation uses it to report the last values it tried.
+    pub trace: bool,
+}
+
+impl FaultPoint {
+    fn new(n_y: usize, n_modes: usize) -> Self {
+        Self {
+            what: None,
+            t: 0.0,
+            y: vec![0.0; n_y],
+            yp: vec![0.0; n_y],
+            modes: vec![false; n_modes],
+            trace: false,
+        }
+    }
+
+    /// Records the point (no allocation: the buffers have their final sizes).
+    fn record(&mut self, what: Evaluation, t: f64, y: &[f64], yp: &[f64], modes: &[bool]) {
+        self.what = Some(what);
+        self.t = t;
+        self.y.copy_from_slice(y);
+        if yp.len() == self.yp.len() {
+            self.yp.copy_from_slice(yp);
+        }
+        self.modes.copy_from_slice(modes);
+    }
 }
 
 impl Inputs {
@@ -40,6 +103,7 @@ impl Inputs {
         model.conditions(&mut ws, &at, &mut modes);
         Inputs {
             p: p.to_vec(),
+            fault: FaultPoint::new(model.n_y(), modes.len()),
             modes,
             ws,
         }
@@ -65,13 +129,17 @@ impl Inputs {
     }
 }
 
-fn finite(out: &[f64]) -> Result<(), CallbackError> {
-    // A non-finite residual asks the integrator to retry with a smaller step; if it persists,
-    // the integrator reports a residual failure at that time.
-    if out.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(CallbackError::Recoverable)
+impl Inputs {
+    /// Remembers the point when `out` is not finite (or always, while tracing residuals). The
+    /// callback still returns `Ok`: the solver crate's trampoline sees the non-finite entry,
+    /// asks the integrator to retry with a smaller step and, if the integrator gives up, names
+    /// the entry in its error ([`SolverError::NonFinite`]); the simulator then explains it with
+    /// this point.
+    fn check(&mut self, what: Evaluation, t: f64, y: &[f64], yp: &[f64], out: &[f64]) {
+        let traced = self.fault.trace && what == Evaluation::Residual;
+        if traced || !out.iter().all(|v| v.is_finite()) {
+            self.fault.record(what, t, y, yp, &self.modes);
+        }
     }
 }
 
@@ -111,7 +179,8 @@ impl DaeSystem for DaeAdapter<'_> {
     ) -> Result<(), CallbackError> {
         let m = self.model;
         self.inputs.at(t, y, yp, |ws, at| m.residual(ws, at, out));
-        finite(out)
+        self.inputs.check(Evaluation::Residual, t, y, yp, out);
+        Ok(())
     }
 
     fn has_jacobian(&self) -> bool {
@@ -130,7 +199,9 @@ impl DaeSystem for DaeAdapter<'_> {
         self.inputs.at(t, y, yp, |ws, at| {
             m.jacobian_dense(ws, at, cj, jac.as_col_major_mut())
         });
-        finite(jac.as_col_major())
+        self.inputs
+            .check(Evaluation::Jacobian, t, y, yp, jac.as_col_major());
+        Ok(())
     }
 
     fn num_roots(&self) -> usize {
@@ -146,6 +217,7 @@ impl DaeSystem for DaeAdapter<'_> {
     ) -> Result<(), CallbackError> {
         let m = self.model;
         self.inputs.at(t, y, yp, |ws, at| m.roots(ws, at, out));
+        self.inputs.check(Evaluation::Roots, t, y, yp, out);
         Ok(())
     }
 }
@@ -158,7 +230,8 @@ impl OdeSystem for OdeAdapter<'_> {
     fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), CallbackError> {
         let m = self.model;
         self.inputs.at(t, y, &[], |ws, at| m.rhs(ws, at, ydot));
-        finite(ydot)
+        self.inputs.check(Evaluation::Rhs, t, y, &[], ydot);
+        Ok(())
     }
 
     fn has_jacobian(&self) -> bool {
@@ -176,7 +249,9 @@ impl OdeSystem for OdeAdapter<'_> {
         self.inputs.at(t, y, &[], |ws, at| {
             m.jacobian_dense(ws, at, jac.as_col_major_mut())
         });
-        finite(jac.as_col_major())
+        self.inputs
+            .check(Evaluation::Jacobian, t, y, &[], jac.as_col_major());
+        Ok(())
     }
 
     fn num_roots(&self) -> usize {
@@ -186,6 +261,7 @@ impl OdeSystem for OdeAdapter<'_> {
     fn roots(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), CallbackError> {
         let m = self.model;
         self.inputs.at(t, y, &[], |ws, at| m.roots(ws, at, out));
+        self.inputs.check(Evaluation::Roots, t, y, &[], out);
         Ok(())
     }
 }
@@ -240,7 +316,7 @@ impl Resume for IdaFamily<DaeAdapter<'_>> {
     fn restart(ida: &mut Solver<Self>, t: f64, y: &[f64], t_next: f64) -> Result<(), SolverError> {
         let yp = ida.yp().to_vec();
         ida.reinit(t, y, &yp)?;
-        ida.calc_ic(t_next)
+        super::run::traced_calc_ic(ida, t_next)
     }
 }
 

@@ -1,10 +1,14 @@
 //! Simulation failures.
 
+use std::fmt;
+
 use thiserror::Error;
 
 use fairway_solver::SolverError;
 
+use super::adapter::Evaluation;
 use super::options::OptionsError;
+use crate::reduce::{Culprit, NamedEq, NamedValue};
 
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
@@ -44,12 +48,132 @@ pub enum SimError {
         /// The last interval between firings, s.
         interval: f64,
     },
+    /// An evaluation produced NaN or infinity where the integrator could not step around it
+    /// (it retries smaller steps first): the equation where the value arose, in the user's
+    /// names, with the values of what it uses.
+    #[error(
+        "integration of `{model}` failed at t = {t} s: the {what} is not finite{}",
+        Explained(.culprit.as_ref(), .variables)
+    )]
+    NonFinite {
+        /// Model name.
+        model: String,
+        /// Which evaluation.
+        what: Evaluation,
+        /// Time of the failing evaluation, s.
+        t: f64,
+        /// The equation (block) where the non-finite value arose, when one is found.
+        culprit: Option<Culprit>,
+        /// Otherwise: the variables that are not finite there.
+        variables: Vec<NamedValue>,
+        /// The integrator's own report (its array and index; the message above replaces it).
+        solver: SolverError,
+    },
+    /// IDA's consistent initialisation failed: the equations it could not satisfy.
+    #[error(
+        "consistent initial values of `{model}` could not be found at t = {t} s: the Newton \
+         iteration for the algebraic unknowns and the derivatives failed; the equations least \
+         satisfied by the last values tried (residual = lhs - rhs, largest first):{}{}",
+        Residuals(.residuals),
+        if .unknowns.is_empty() { String::new() } else {
+            format!("\n  algebraic unknowns tried: {}", list(.unknowns)) }
+    )]
+    InitialConditions {
+        /// Model name.
+        model: String,
+        /// Time, s.
+        t: f64,
+        /// Every equation's residual at the last point tried, largest magnitude first.
+        residuals: Vec<(NamedEq, f64)>,
+        /// The algebraic unknowns at that point.
+        unknowns: Vec<NamedValue>,
+        /// The integrator's own report (the message above replaces it).
+        solver: SolverError,
+    },
+    /// The integrator used its step budget between two outputs.
+    #[error(
+        "integration of `{model}` failed at t = {t} s: {steps} internal steps taken without \
+         reaching the next output time; raise the step budget (`--max-steps` on the command \
+         line, `max_num_steps` in the model file's [simulation]; now {max_steps}), or look for \
+         stiffness, chattering events or a singularity near t{}",
+        .near.as_ref().map(|e| format!("; the model leaves its domain there: {e}")).unwrap_or_default()
+    )]
+    TooMuchWork {
+        /// Model name.
+        model: String,
+        /// Time reached, s.
+        t: f64,
+        /// Steps taken.
+        steps: i64,
+        /// The budget in force.
+        max_steps: i64,
+        /// A non-finite evaluation the integrator was stepping towards, when there was one
+        /// close by: the likely reason it could not get on.
+        near: Option<Box<SimError>>,
+    },
+    /// A parameter value is not finite: its expression and the operation that failed.
+    #[error("parameter value not finite: {culprit}")]
+    Parameter {
+        /// The parameter's value as written, with the failed operation.
+        culprit: Culprit,
+    },
     /// A start value is not finite.
-    #[error("start value of `{name}` is not finite ({value})")]
+    #[error("start value of `{name}` is not finite ({value}){}", Explained(.culprit.as_ref(), &[]))]
     BadStart {
         /// The unknown.
         name: String,
         /// Its value.
         value: f64,
+        /// The start value as written, with the failed operation, when found.
+        culprit: Option<Culprit>,
     },
+}
+
+impl fmt::Display for Evaluation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Residual => "residual",
+            Self::Rhs => "right-hand side",
+            Self::Jacobian => "Jacobian",
+            Self::Roots => "event condition",
+        })
+    }
+}
+
+fn list(v: &[NamedValue]) -> String {
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `: <culprit>` on the following lines, or the non-finite variables.
+struct Explained<'a>(Option<&'a Culprit>, &'a [NamedValue]);
+
+impl fmt::Display for Explained<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self(Some(c), _) => write!(f, ":\n  {c}"),
+            Self(None, v) if !v.is_empty() => write!(f, "; not finite: {}", list(v)),
+            Self(None, _) => Ok(()),
+        }
+    }
+}
+
+/// The few equations furthest from being satisfied, one per line.
+struct Residuals<'a>(&'a [(NamedEq, f64)]);
+
+/// How many unsatisfied equations an initialisation error lists.
+const LISTED_RESIDUALS: usize = 5;
+
+impl fmt::Display for Residuals<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (eq, r) in self.0.iter().take(LISTED_RESIDUALS) {
+            write!(f, "\n    {}: {} (residual {r:.4e})", eq.loc, eq.describe)?;
+        }
+        if self.0.len() > LISTED_RESIDUALS {
+            write!(f, "\n    ... {} more", self.0.len() - LISTED_RESIDUALS)?;
+        }
+        Ok(())
+    }
 }

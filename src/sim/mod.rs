@@ -4,6 +4,7 @@
 
 pub mod adapter;
 pub mod error;
+mod fault;
 pub mod model;
 pub mod options;
 pub mod params;

@@ -10,8 +10,11 @@
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
 use crate::expr::{CmpOp, ExprId};
+use std::sync::Arc;
+
 use crate::reduce::{
-    EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, StructureReport, Table,
+    EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, SourceTable,
+    StructureReport, Table,
 };
 
 use super::params::ParamSet;
@@ -42,6 +45,8 @@ pub struct CompiledModel {
     report: StructureReport,
     /// Parameter defaults and start values, compiled (evaluated once per simulation).
     programs: ParamPrograms,
+    /// The equations as written, read only to explain a run-time fault (shared by clones).
+    sources: Arc<SourceTable>,
 }
 
 impl CompiledModel {
@@ -110,6 +115,7 @@ impl CompiledModel {
             events,
             report: t.report,
             programs,
+            sources: Arc::new(t.sources),
         })
     }
 
@@ -187,6 +193,12 @@ impl CompiledModel {
     /// integrator makes them consistent).
     pub fn start_values(&self, p: &[f64]) -> Vec<f64> {
         self.programs.starts(p)
+    }
+
+    /// The equations, parameter values and start values as the model file writes them, with
+    /// their locations: what names the cause of a run-time fault.
+    pub fn sources(&self) -> &SourceTable {
+        &self.sources
     }
 
     /// The compiled parameter programs (for [`ParamSet::values`]).

@@ -5,8 +5,9 @@ use fairway_solver::{
     Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, Stats, StepOutcome, Tolerances,
 };
 
-use super::adapter::{Adapter, DaeAdapter, Integrator};
+use super::adapter::{Adapted, Adapter, DaeAdapter, Integrator, Resume};
 use super::error::SimError;
+use super::fault;
 use super::model::CompiledModel;
 use super::options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
 use super::result::{EventRecord, SimResult};
@@ -19,15 +20,13 @@ pub fn simulate(
     p: &[f64],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    if let Some(e) = fault::parameter_error(model.sources(), p) {
+        return Err(e);
+    }
     validate(model, p, opts)?;
     let y0 = model.start_values(p);
-    for (name, &v) in model.slots().as_slice().iter().zip(&y0) {
-        if !v.is_finite() {
-            return Err(SimError::BadStart {
-                name: name.clone(),
-                value: v,
-            });
-        }
+    if let Some((k, &v)) = model.slots().ids().zip(&y0).find(|(_, v)| !v.is_finite()) {
+        return Err(fault::start_error(model, p, k, v));
     }
     let times = output_times(opts);
     let first_out = times.first().copied().unwrap_or(opts.t_end);
@@ -51,8 +50,10 @@ pub fn simulate(
             let sys = Adapter::at_start(model.dae(), p, t0, &y0, &yp0);
             let o = integrator_options(model, model.dae(), opts, tol);
             let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
-            initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, &times, "ida")
+            initialise_ida(model, &mut ida, opts, first_out)
+                .map_err(LoopError::Solver)
+                .and_then(|()| run_loop(model, &mut ida, opts, &times, "ida"))
+                .map_err(|e| e.into_sim_error(model, &mut ida, opts))
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = model.ode() else {
@@ -67,9 +68,10 @@ pub fn simulate(
             let o = CvodeOptions::from_ida(method, integrator_options(model, ode, opts, tol));
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
             run_loop(model, &mut cv, opts, &times, name)
+                .map_err(|e| e.into_sim_error(model, &mut cv, opts))
         }
     };
-    run.map_err(|e| e.into_sim_error(model))
+    run
 }
 
 /// The settings both integrators get from the simulation options (CVODE adds its method): the
@@ -113,7 +115,23 @@ fn initialise_ida(
     if !opts.algebraic_error_test && model.n_states() < n_y {
         ida.set_suppress_alg(true)?;
     }
-    ida.calc_ic(first_out)
+    traced_calc_ic(ida, first_out)
+}
+
+/// `IDACalcIC` with every residual evaluation recorded, so that a failure can list the values
+/// it tried last ([`FaultPoint::trace`](super::adapter::FaultPoint::trace)).
+pub(super) fn traced_calc_ic(
+    ida: &mut Ida<DaeAdapter<'_>>,
+    t_next: f64,
+) -> Result<(), SolverError> {
+    ida.system_mut().inputs.fault.trace = true;
+    let r = ida.calc_ic(t_next);
+    let fault = &mut ida.system_mut().inputs.fault;
+    fault.trace = false;
+    if r.is_ok() {
+        fault.what = None;
+    }
+    r
 }
 
 fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
@@ -295,12 +313,19 @@ impl From<SolverError> for LoopError {
 }
 
 impl LoopError {
-    fn into_sim_error(self, model: &CompiledModel) -> SimError {
+    fn into_sim_error<F>(
+        self,
+        model: &CompiledModel,
+        solver: &mut fairway_solver::Solver<F>,
+        opts: &SimOptions,
+    ) -> SimError
+    where
+        F: Resume,
+        F::System: Adapted,
+        Compiled<<F::System as Adapted>::Form>: fault::FlatValues,
+    {
         match self {
-            LoopError::Solver(source) => SimError::Solver {
-                model: model.name().to_string(),
-                source,
-            },
+            LoopError::Solver(source) => fault::explain(model, solver, opts, source),
             LoopError::Zeno {
                 event,
                 t,
@@ -440,6 +465,8 @@ fn run_loop(
                 }
                 if stop || next == times.len() {
                     if changed {
+                        // The segment that ended here counts: a restart zeroes the counters.
+                        add_stats(&mut total, &integ.stats());
                         integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
                         rec.record(integ);
                     }
