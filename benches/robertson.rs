@@ -20,7 +20,7 @@ use std::path::Path;
 use criterion::{criterion_group, criterion_main, Criterion};
 use fairway::format::Loader;
 use fairway::pipeline::compile_file;
-use fairway::sim::adapter::{DaeAdapter, Inputs};
+use fairway::sim::adapter::{DaeAdapter, FaultPoint, Inputs};
 use fairway::sim::{simulate, CompiledModel, OutputTimes, SimOptions, SolverChoice};
 use fairway_solver::{
     Atol, CallbackError, DaeSystem, DenseMatMut, Ida, IdaOptions, Mode, Stats, StepOutcome,
@@ -192,6 +192,7 @@ fn sim_options() -> SimOptions {
         output: OutputTimes::Times(OUTPUTS.to_vec()),
         max_step: None,
         max_steps: MAX_STEPS,
+        initial_step: None,
         algebraic_error_test: true,
     }
 }
@@ -203,6 +204,7 @@ fn adapter<'m>(model: &'m CompiledModel, p: &[f64]) -> DaeAdapter<'m> {
             p: p.to_vec(),
             modes: vec![false; model.dae().n_crossings()],
             ws: model.dae().workspace(),
+            fault: FaultPoint::new(model.dae().n_y(), model.dae().n_crossings()),
         },
     }
 }

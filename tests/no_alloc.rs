@@ -8,7 +8,7 @@ use std::path::Path;
 use assert_no_alloc::{assert_no_alloc, AllocDisabler};
 use fairway::format::Loader;
 use fairway::pipeline::compile_file;
-use fairway::sim::adapter::{DaeAdapter, Inputs, OdeAdapter};
+use fairway::sim::adapter::{DaeAdapter, FaultPoint, Inputs, OdeAdapter};
 use fairway::sim::CompiledModel;
 use fairway_solver::{DaeSystem, DenseMatMut, OdeSystem};
 
@@ -30,6 +30,7 @@ fn exercise_dae(model: &CompiledModel) {
             p,
             modes: vec![false; model.dae().n_crossings()],
             ws: model.dae().workspace(),
+            fault: FaultPoint::new(n, model.dae().n_crossings()),
         },
     };
     let y: Vec<f64> = (0..n).map(|i| 0.1 + 0.01 * i as f64).collect();
@@ -67,6 +68,7 @@ fn exercise_ode(model: &CompiledModel) {
             p: model.default_parameters(),
             modes: vec![false; ode.n_crossings()],
             ws: ode.workspace(),
+            fault: FaultPoint::new(n, ode.n_crossings()),
         },
     };
     let y: Vec<f64> = (0..n).map(|i| 0.2 + 0.01 * i as f64).collect();

@@ -82,7 +82,7 @@ pub fn summary(model: &CompiledModel, result: &SimResult) -> Value {
         },
         "structure": {
             "states": model.n_states(),
-            "unknowns": model.slots().len(),
+            "unknowns": model.report().residuals,
             "verdict": model.report().verdict.to_string(),
         },
     })

@@ -43,9 +43,16 @@ pub struct SimulateArgs {
     /// Integrator: auto, ida, cvode-bdf, cvode-adams.
     #[arg(long)]
     solver: Option<String>,
-    /// Largest integrator step.
+    /// Largest integrator step (default: the file's, else unbounded).
     #[arg(long)]
     max_step: Option<String>,
+    /// Internal step budget of the integrator between two output times (default: the file's
+    /// `max_num_steps`, else 100000).
+    #[arg(long, allow_negative_numbers = true)]
+    max_steps: Option<i64>,
+    /// First integrator step (default: the file's, else the integrator's estimate).
+    #[arg(long)]
+    initial_step: Option<String>,
     /// Give a sub-component instance another component type: `--redeclare ball=GolfBallLyu2018`
     /// (repeatable).
     #[arg(long = "redeclare", value_name = "INSTANCE=TYPE")]
@@ -140,6 +147,7 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
     if let Some(m) = &a.max_step {
         o.max_step = Some(quantity(m, &time, "--max-step")?);
     }
+    step_settings(a, d, &mut o)?;
     if let Some(s) = &d.solver {
         o.solver = SolverChoice::parse(&s.value).ok_or_else(|| {
             Failure::Run(anyhow!(
@@ -176,6 +184,47 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         }
     }
     Ok(o)
+}
+
+/// The step budget and the first step, from the file's `[simulation]` and the command line,
+/// each checked where it was written (a bad command-line value is a usage error).
+fn step_settings(
+    a: &SimulateArgs,
+    d: &SimulationDefaults,
+    o: &mut SimOptions,
+) -> Result<(), Failure> {
+    let time = Dimension::TIME;
+    if let Some(m) = &d.max_num_steps {
+        if m.value < 1 {
+            return Err(Failure::Run(anyhow!(
+                "{}: max_num_steps must be at least 1 ({})",
+                m.loc,
+                m.value
+            )));
+        }
+        o.max_steps = m.value;
+    }
+    if let Some(m) = a.max_steps {
+        if m < 1 {
+            return Err(usage(anyhow!("--max-steps: must be at least 1 ({m})")));
+        }
+        o.max_steps = m;
+    }
+    if let Some(v) = &d.initial_step {
+        o.initial_step = Some(file_value(v, &time, "initial_step")?);
+    }
+    if let Some(h) = &a.initial_step {
+        o.initial_step = Some(quantity(h, &time, "--initial-step")?);
+    }
+    for (what, h, given) in [
+        ("--max-step", o.max_step, a.max_step.is_some()),
+        ("--initial-step", o.initial_step, a.initial_step.is_some()),
+    ] {
+        if let Some(h) = h.filter(|h| given && *h <= 0.0) {
+            return Err(usage(anyhow!("{what}: must be positive ({h} s)")));
+        }
+    }
+    Ok(())
 }
 
 /// Parses `--set NAME=VALUE` against the model's parameters.

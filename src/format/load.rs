@@ -38,6 +38,10 @@ pub struct SimulationDefaults {
     pub output_times: Option<Vec<Value>>,
     /// Largest step.
     pub max_step: Option<Value>,
+    /// Internal step budget between two output times.
+    pub max_num_steps: Option<Located<i64>>,
+    /// First step tried.
+    pub initial_step: Option<Value>,
     /// Whether to solve explicit equations symbolically.
     pub solve_explicit: Option<bool>,
     /// Whether IDA's error test includes the algebraic unknowns.
@@ -496,6 +500,11 @@ fn simulation_defaults(
             .map(|ts| ts.iter().map(|t| value(source, t)).collect())
             .transpose()?,
         max_step: v(&s.max_step)?,
+        max_num_steps: s
+            .max_num_steps
+            .as_ref()
+            .map(|x| Located::new(*x.get_ref(), Location::in_file(source, x.span().start))),
+        initial_step: v(&s.initial_step)?,
         solve_explicit: s.solve_explicit,
         algebraic_error_test: s.algebraic_error_test,
     })

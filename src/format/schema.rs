@@ -55,6 +55,10 @@ pub struct SimulationSchema {
     pub output_times: Option<Vec<Spanned<toml::Value>>>,
     /// Largest integrator step.
     pub max_step: Option<Spanned<toml::Value>>,
+    /// Internal step budget of the integrator between two output times.
+    pub max_num_steps: Option<Spanned<i64>>,
+    /// First step the integrator tries (default: its own estimate).
+    pub initial_step: Option<Spanned<toml::Value>>,
     /// Whether equations explicit in one unknown are solved and substituted (default true).
     pub solve_explicit: Option<bool>,
     /// Whether IDA's error test includes the algebraic unknowns (default true).

@@ -173,7 +173,9 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         algebraic: c.kept_algebraic.len(),
         residuals: residuals.len(),
         largest_block: c.largest_block,
-        verdict: if ode {
+        verdict: if layout.order.is_empty() {
+            Verdict::Explicit
+        } else if ode {
             Verdict::Ode
         } else {
             Verdict::IndexOneDae

@@ -27,6 +27,9 @@ pub enum Verdict {
     Ode,
     /// A residual system of structural index at most 1, for IDA.
     IndexOneDae,
+    /// No states and every unknown solved explicitly: the variables are functions of time and
+    /// the parameters, evaluated at each output time (the integrator only steps time).
+    Explicit,
 }
 
 impl fmt::Display for Verdict {
@@ -34,6 +37,7 @@ impl fmt::Display for Verdict {
         f.write_str(match self {
             Self::Ode => "ODE",
             Self::IndexOneDae => "index-1 DAE",
+            Self::Explicit => "explicit (no states, every unknown solved)",
         })
     }
 }

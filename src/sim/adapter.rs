@@ -64,7 +64,8 @@ pub struct FaultPoint {
 }
 
 impl FaultPoint {
-    fn new(n_y: usize, n_modes: usize) -> Self {
+    /// Nothing recorded yet, buffers for `n_y` unknowns and `n_modes` held modes.
+    pub fn new(n_y: usize, n_modes: usize) -> Self {
         Self {
             what: None,
             t: 0.0,

@@ -9,7 +9,7 @@
 //! [`ParamSet`].
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
-use crate::expr::{CmpOp, ExprId};
+use crate::expr::{CmpOp, ExprId, Symbol};
 use std::sync::Arc;
 
 use crate::reduce::{
@@ -18,6 +18,10 @@ use crate::reduce::{
 };
 
 use super::params::ParamSet;
+
+/// The name of the placeholder state of a model without unknowns (see
+/// [`CompiledModel::compile`]); not a valid model name, so it cannot clash.
+pub const PLACEHOLDER: &str = "(no unknowns)";
 
 /// An event as the simulator needs it (its name is in [`CompiledModel::events`]).
 #[derive(Clone, Debug)]
@@ -74,9 +78,20 @@ impl CompiledModel {
             stop: ev.stop,
         });
         let ids = |es: &[crate::reduce::SlotExpr]| es.iter().map(|e| e.id()).collect::<Vec<_>>();
-        let n_y = sys.slots().len();
-        let residuals = ids(sys.residuals());
-        let rhs = sys.ode_rhs().map(ids);
+        let mut residuals = ids(sys.residuals());
+        let mut rhs = sys.ode_rhs().map(ids);
+        let mut starts = ids(sys.starts());
+        // A model whose every unknown was solved explicitly (`2*x = time`) has no slot, but the
+        // integrator must still step time, find event roots and record: it gets one placeholder
+        // state, constant zero (`der = 0`), which no output reads.
+        let placeholder = sys.slots().is_empty();
+        if placeholder {
+            let zero = sys.arena_mut().constant(0.0);
+            residuals.push(sys.arena_mut().symbol(Symbol::Der(0)));
+            rhs.get_or_insert_with(Vec::new).push(zero);
+            starts.push(zero);
+        }
+        let n_y = residuals.len();
         let dae = CompiledDae::compile(
             sys.arena_mut(),
             &DaeSpec {
@@ -101,9 +116,12 @@ impl CompiledModel {
             None => None,
         };
         debug_assert!(n_vars <= dae.n_outputs());
-        let programs =
-            ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &ids(sys.starts()))?;
-        let t = sys.into_tables();
+        let programs = ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &starts)?;
+        let mut t = sys.into_tables();
+        if placeholder {
+            t.slots = Names::new(vec![PLACEHOLDER.to_string()]);
+            t.n_states = 1;
+        }
         Ok(Self {
             name: t.name,
             dae,

@@ -66,8 +66,13 @@ pub struct SimOptions {
     pub output: OutputTimes,
     /// Largest step, s (None: the integrator decides).
     pub max_step: Option<f64>,
-    /// Step budget between two outputs.
+    /// Internal step budget between two outputs (`max_num_steps` in a model file,
+    /// `--max-steps`), > 0.
     pub max_steps: i64,
+    /// First step the integrator tries, s (None: the integrator estimates it from the
+    /// tolerances and the initial derivative, which is right unless the model changes abruptly
+    /// right after the start).
+    pub initial_step: Option<f64>,
     /// Whether IDA's local error test includes the algebraic unknowns (SUNDIALS' default). In an
     /// index-1 model they follow from the states, so their error is controlled through them;
     /// excluding them (`false`, IDASetSuppressAlg) saves many steps when they are torn
@@ -90,6 +95,7 @@ impl Default for SimOptions {
             output: OutputTimes::Interval(1.0 / 500.0),
             max_step: None,
             max_steps: 100_000,
+            initial_step: None,
             algebraic_error_test: true,
         }
     }
@@ -98,6 +104,17 @@ impl Default for SimOptions {
 /// Settings or inputs a simulation refuses before it starts.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum OptionsError {
+    /// `max_step` or `initial_step` not positive and finite.
+    #[error("{what} must be positive and finite ({value} s)")]
+    StepSize {
+        /// `max_step` or `initial_step`.
+        what: &'static str,
+        /// The value given, s.
+        value: f64,
+    },
+    /// A step budget that is not positive.
+    #[error("max_num_steps must be at least 1 ({0})")]
+    StepBudget(i64),
     /// The parameter vector does not fit the model.
     #[error("{given} parameter values for {expected} parameters")]
     ParameterCount {

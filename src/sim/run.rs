@@ -96,6 +96,7 @@ fn integrator_options<K>(
         tol,
         max_step: opts.max_step,
         max_num_steps: Some(opts.max_steps),
+        init_step: opts.initial_step,
         stop_time: Some(opts.t_end),
         root_directions: Some(directions),
         ..IdaOptions::default()
@@ -164,6 +165,14 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
         }
         .into());
     }
+    for (what, h) in [("max_step", o.max_step), ("initial_step", o.initial_step)] {
+        if let Some(value) = h.filter(|h| !(*h > 0.0 && h.is_finite())) {
+            return Err(OptionsError::StepSize { what, value }.into());
+        }
+    }
+    if o.max_steps < 1 {
+        return Err(OptionsError::StepBudget(o.max_steps).into());
+    }
     match &o.output {
         OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
             return Err(OptionsError::OutputInterval { dt: *dt }.into());
@@ -230,9 +239,12 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     total.error_test_failures += s.error_test_failures;
     total.nonlinear_failures += s.nonlinear_failures;
     total.root_evals += s.root_evals;
-    total.last_order = s.last_order;
-    total.last_step = s.last_step;
-    total.current_time = s.current_time;
+    // A segment that took no step (a restart right before the end) has no order or step size.
+    if s.steps > 0 {
+        total.last_order = s.last_order;
+        total.last_step = s.last_step;
+        total.current_time = s.current_time;
+    }
 }
 
 struct Recorder {
