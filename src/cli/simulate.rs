@@ -51,7 +51,7 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true)]
     max_steps: Option<i64>,
     /// First integrator step (default: the file's, else the integrator's estimate).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     initial_step: Option<String>,
     /// Give a sub-component instance another component type: `--redeclare ball=GolfBallLyu2018`
     /// (repeatable).
