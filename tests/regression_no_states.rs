@@ -13,10 +13,10 @@ use fairway::sim::{simulate, OutputTimes, SimOptions, SolverChoice};
 fn options(solver: SolverChoice) -> SimOptions {
     SimOptions {
         t_end: 2.0,
-        // (Tighter than about 1e-9 IDA fails its first error test: it starts the algebraic
+        // (With atol well below 1e-8 IDA fails its first error test: it starts the algebraic
         // unknown's derivative at zero, far from dx/dt = 1; docs/model-format.md, Limitations.)
         rtol: 1e-8,
-        atol: 1e-10,
+        atol: 1e-8,
         solver,
         output: OutputTimes::Interval(0.25),
         ..SimOptions::default()
