@@ -35,7 +35,22 @@ pub struct NamedValue {
 
 impl fmt::Display for NamedValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}", self.name, self.value)
+        write!(f, "{} = {}", self.name, Number(self.value))
+    }
+}
+
+/// A value as a message shows it: plain in `[1e-5, 1e16)`, else in exponent form (Rust's
+/// shortest round-trip digits either way).
+struct Number(f64);
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
     }
 }
 
@@ -102,7 +117,7 @@ impl fmt::Display for FailedOperation {
             let ops: Vec<String> = self
                 .operands
                 .iter()
-                .map(|o| format!("`{}` = {}", o.name, o.value))
+                .map(|o| format!("`{}` = {}", o.name, Number(o.value)))
                 .collect();
             write!(f, " ({})", ops.join(", "))?;
         }

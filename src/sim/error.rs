@@ -52,7 +52,7 @@ pub enum SimError {
     /// (it retries smaller steps first): the equation where the value arose, in the user's
     /// names, with the values of what it uses.
     #[error(
-        "integration of `{model}` failed at t = {t} s: the {what} is not finite{}",
+        "integration of `{model}` failed: the {what} is not finite at t = {t} s{}",
         Explained(.culprit.as_ref(), .variables)
     )]
     NonFinite {
@@ -92,8 +92,8 @@ pub enum SimError {
     },
     /// The integrator used its step budget between two outputs.
     #[error(
-        "integration of `{model}` failed at t = {t} s: {steps} internal steps taken without \
-         reaching the next output time; raise the step budget (`--max-steps` on the command \
+        "integration of `{model}` failed: {steps} internal steps taken without reaching the \
+         next output time (stopped at t = {t} s); raise the step budget (`--max-steps` on the command \
          line, `max_num_steps` in the model file's [simulation]; now {max_steps}), or look for \
          stiffness, chattering events or a singularity near t{}",
         .near.as_ref().map(|e| format!("; the model leaves its domain there: {e}")).unwrap_or_default()
