@@ -216,6 +216,9 @@ pub struct SourceTable {
     starts: Vec<SourceValue>,
 }
 
+/// An equation as the layout stage hands it over: `lhs`, `rhs` as written, and its name.
+pub(super) type InputEq = (ExprId, ExprId, NamedEq);
+
 /// What the layout stage hands over to build the table (flat-indexed, in the reduction's arena).
 pub(super) struct SourceInput<'a> {
     pub arena: &'a ExprArena,
@@ -223,8 +226,8 @@ pub(super) struct SourceInput<'a> {
     pub param_names: Vec<String>,
     pub rep: Vec<(u32, f64)>,
     pub state_slot: Vec<Option<SlotId>>,
-    /// Per block in BLT order: its equations (`lhs`, `rhs` as written, and name) and unknowns.
-    pub blocks: Vec<(Vec<(ExprId, ExprId, NamedEq)>, Vec<Symbol>)>,
+    /// Per block in BLT order: its equations and unknowns.
+    pub blocks: Vec<(Vec<InputEq>, Vec<Symbol>)>,
     /// Per parameter: name, value expression, location.
     pub params: Vec<(String, ExprId, Location)>,
     /// Per slot: name, start expression, location.

@@ -53,7 +53,7 @@ pub enum SimError {
     /// names, with the values of what it uses.
     #[error(
         "integration of `{model}` failed: the {what} is not finite at t = {t} s{}",
-        Explained(.culprit.as_ref(), .variables)
+        Explained(.culprit.as_deref(), .variables)
     )]
     NonFinite {
         /// Model name.
@@ -63,11 +63,11 @@ pub enum SimError {
         /// Time of the failing evaluation, s.
         t: f64,
         /// The equation (block) where the non-finite value arose, when one is found.
-        culprit: Option<Culprit>,
+        culprit: Option<Box<Culprit>>,
         /// Otherwise: the variables that are not finite there.
         variables: Vec<NamedValue>,
         /// The integrator's own report (its array and index; the message above replaces it).
-        solver: SolverError,
+        solver: Box<SolverError>,
     },
     /// IDA's consistent initialisation failed: the equations it could not satisfy.
     #[error(
@@ -88,7 +88,7 @@ pub enum SimError {
         /// The algebraic unknowns at that point.
         unknowns: Vec<NamedValue>,
         /// The integrator's own report (the message above replaces it).
-        solver: SolverError,
+        solver: Box<SolverError>,
     },
     /// The integrator used its step budget between two outputs.
     #[error(
@@ -115,17 +115,17 @@ pub enum SimError {
     #[error("parameter value not finite: {culprit}")]
     Parameter {
         /// The parameter's value as written, with the failed operation.
-        culprit: Culprit,
+        culprit: Box<Culprit>,
     },
     /// A start value is not finite.
-    #[error("start value of `{name}` is not finite ({value}){}", Explained(.culprit.as_ref(), &[]))]
+    #[error("start value of `{name}` is not finite ({value}){}", Explained(.culprit.as_deref(), &[]))]
     BadStart {
         /// The unknown.
         name: String,
         /// Its value.
         value: f64,
         /// The start value as written, with the failed operation, when found.
-        culprit: Option<Culprit>,
+        culprit: Option<Box<Culprit>>,
     },
 }
 

@@ -96,9 +96,9 @@ where
                 model: name,
                 what: Evaluation::Residual,
                 t,
-                culprit: model.sources().diagnose_equations(&at),
+                culprit: model.sources().diagnose_equations(&at).map(Box::new),
                 variables: model.sources().non_finite_variables(&at),
-                solver: err,
+                solver: Box::new(err),
             }
         }
         SolverError::NonFinite { .. }
@@ -121,9 +121,9 @@ where
                 model: name,
                 what,
                 t,
-                culprit,
+                culprit: culprit.map(Box::new),
                 variables: sources.non_finite_variables(&at),
-                solver: err,
+                solver: Box::new(err),
             }
         }
         SolverError::InitialConditionFailed { t, .. } => {
@@ -140,7 +140,7 @@ where
                 t,
                 residuals: model.sources().residuals(&at),
                 unknowns,
-                solver: err,
+                solver: Box::new(err),
             }
         }
         source => SimError::Solver {
@@ -226,7 +226,9 @@ fn algebraic_unknowns(model: &CompiledModel, y: &[f64]) -> Vec<crate::reduce::Na
 pub(super) fn parameter_error(sources: &SourceTable, p: &[f64]) -> Option<SimError> {
     sources
         .diagnose_parameters(p)
-        .map(|culprit| SimError::Parameter { culprit })
+        .map(|culprit| SimError::Parameter {
+            culprit: Box::new(culprit),
+        })
 }
 
 /// The error for a non-finite start value of `slot`.
@@ -234,6 +236,6 @@ pub(super) fn start_error(model: &CompiledModel, p: &[f64], slot: SlotId, value:
     SimError::BadStart {
         name: model.slots().name(slot).to_string(),
         value,
-        culprit: model.sources().diagnose_start(slot, p, value),
+        culprit: model.sources().diagnose_start(slot, p, value).map(Box::new),
     }
 }
