@@ -263,7 +263,7 @@ pub fn summary(model: &CompiledModel, run: &RunSummary) -> Value {
         },
         "structure": {
             "states": model.n_states(),
-            "unknowns": model.slots().len(),
+            "unknowns": model.report().residuals,
             "verdict": model.report().verdict.to_string(),
         },
     })

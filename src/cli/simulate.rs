@@ -47,9 +47,16 @@ pub struct SimulateArgs {
     /// Integrator: auto, ida, cvode-bdf, cvode-adams.
     #[arg(long)]
     solver: Option<String>,
-    /// Largest integrator step.
+    /// Largest integrator step (default: the file's, else unbounded).
     #[arg(long)]
     max_step: Option<String>,
+    /// Internal step budget of the integrator between two output times (default: the file's
+    /// `max_num_steps`, else 100000).
+    #[arg(long, allow_negative_numbers = true)]
+    max_steps: Option<i64>,
+    /// First integrator step (default: the file's, else the integrator's estimate).
+    #[arg(long, allow_negative_numbers = true)]
+    initial_step: Option<String>,
     /// Give a sub-component instance another component type: `--redeclare ball=GolfBallLyu2018`
     /// (repeatable).
     #[arg(long = "redeclare", value_name = "INSTANCE=TYPE")]
@@ -154,6 +161,7 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         let x = opt(m, "--max-step")?;
         o.max_step = Some(SPAN.check(x, Origin::Option("--max-step"))?);
     }
+    step_settings(a, d, &mut o)?;
     if let Some(s) = &d.solver {
         o.solver = SolverChoice::parse(&s.value).ok_or_else(|| {
             Origin::File("solver", &s.loc).fail(format!(
@@ -170,6 +178,39 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         })?;
     }
     Ok(o)
+}
+
+/// The step budget and the first step, from the file's `[simulation]` and the command line,
+/// each checked where it was written (a bad command-line value is a usage error).
+fn step_settings(
+    a: &SimulateArgs,
+    d: &SimulationDefaults,
+    o: &mut SimOptions,
+) -> Result<(), Failure> {
+    let time = Dimension::TIME;
+    if let Some(m) = &d.max_num_steps {
+        if m.value < 1 {
+            return Err(Origin::File("max_num_steps", &m.loc)
+                .fail(format!("must be at least 1 ({})", m.value)));
+        }
+        o.max_steps = m.value;
+    }
+    if let Some(m) = a.max_steps {
+        if m < 1 {
+            return Err(usage(anyhow!("--max-steps: must be at least 1 ({m})")));
+        }
+        o.max_steps = m;
+    }
+    if let Some(v) = &d.initial_step {
+        let (x, origin) = file_value(v, &time, "initial_step")?;
+        o.initial_step = Some(SPAN.check(x, origin)?);
+    }
+    if let Some(h) = &a.initial_step {
+        let origin = Origin::Option("--initial-step");
+        let x = quantity(h, &time, origin)?;
+        o.initial_step = Some(SPAN.check(x, origin)?);
+    }
+    Ok(())
 }
 
 /// Parses `--set NAME=VALUE` against the model's parameters.

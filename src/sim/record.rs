@@ -181,6 +181,7 @@ impl<'s> Recorder<'s> {
                     name: self.names[k].clone(),
                     value: self.row[k],
                     t,
+                    culprit: None,
                 });
             }
         }

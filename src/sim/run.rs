@@ -5,8 +5,9 @@ use fairway_solver::{
     Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, Stats, StepOutcome, Tolerances,
 };
 
-use super::adapter::{Adapter, DaeAdapter, Integrator};
+use super::adapter::{Adapted, Adapter, DaeAdapter, Integrator, Resume};
 use super::error::SimError;
+use super::fault;
 use super::model::CompiledModel;
 use super::options::{OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice};
 use super::record::{MemorySink, Recorder, RunSummary, Sink};
@@ -41,16 +42,14 @@ pub fn simulate_into(
     opts: &SimOptions,
     sink: &mut dyn Sink,
 ) -> Result<RunSummary, SimError> {
+    if let Some(e) = fault::parameter_error(model.sources(), p) {
+        return Err(e);
+    }
     validate(model, p, opts)?;
     let mut rec = Recorder::new(model, opts, sink)?;
     let y0 = model.start_values(p);
-    for (name, &v) in model.slots().as_slice().iter().zip(&y0) {
-        if !v.is_finite() {
-            return Err(SimError::BadStart {
-                name: name.clone(),
-                value: v,
-            });
-        }
+    if let Some((k, &v)) = model.slots().ids().zip(&y0).find(|(_, v)| !v.is_finite()) {
+        return Err(fault::start_error(model, p, k, v));
     }
     let times = OutputSchedule::new(opts);
     let first_out = times.current().unwrap_or(opts.t_end);
@@ -74,8 +73,10 @@ pub fn simulate_into(
             let sys = Adapter::at_start(model.dae(), p, t0, &y0, &yp0);
             let o = integrator_options(model, model.dae(), opts, tol);
             let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
-            initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, times, &mut rec, "ida")
+            initialise_ida(model, &mut ida, opts, first_out)
+                .map_err(LoopError::Solver)
+                .and_then(|()| run_loop(model, &mut ida, opts, times, &mut rec, "ida"))
+                .map_err(|e| e.into_sim_error(model, &mut ida, opts))
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = model.ode() else {
@@ -90,9 +91,10 @@ pub fn simulate_into(
             let o = CvodeOptions::from_ida(method, integrator_options(model, ode, opts, tol));
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
             run_loop(model, &mut cv, opts, times, &mut rec, name)
+                .map_err(|e| e.into_sim_error(model, &mut cv, opts))
         }
     };
-    let mut run = run.map_err(|e| e.into_sim_error(model))?;
+    let mut run = run?;
     (run.final_values, run.t_final, run.rows) = rec.finish()?;
     Ok(run)
 }
@@ -119,6 +121,7 @@ fn integrator_options<K>(
         tol,
         max_step: opts.max_step,
         max_num_steps: Some(opts.max_steps),
+        init_step: opts.initial_step,
         stop_time: Some(opts.t_end),
         root_directions: Some(directions),
         ..IdaOptions::default()
@@ -138,7 +141,23 @@ fn initialise_ida(
     if !opts.algebraic_error_test && model.n_states() < n_y {
         ida.set_suppress_alg(true)?;
     }
-    ida.calc_ic(first_out)
+    traced_calc_ic(ida, first_out)
+}
+
+/// `IDACalcIC` with every residual evaluation recorded, so that a failure can list the values
+/// it tried last ([`FaultPoint::trace`](super::adapter::FaultPoint::trace)).
+pub(super) fn traced_calc_ic(
+    ida: &mut Ida<DaeAdapter<'_>>,
+    t_next: f64,
+) -> Result<(), SolverError> {
+    ida.system_mut().inputs.fault.trace = true;
+    let r = ida.calc_ic(t_next);
+    let fault = &mut ida.system_mut().inputs.fault;
+    fault.trace = false;
+    if r.is_ok() {
+        fault.what = None;
+    }
+    r
 }
 
 fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimError> {
@@ -170,6 +189,14 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
             atol: o.atol,
         }
         .into());
+    }
+    for (what, h) in [("max_step", o.max_step), ("initial_step", o.initial_step)] {
+        if let Some(value) = h.filter(|h| !(*h > 0.0 && h.is_finite())) {
+            return Err(OptionsError::StepSize { what, value }.into());
+        }
+    }
+    if o.max_steps < 1 {
+        return Err(OptionsError::StepBudget(o.max_steps).into());
     }
     match &o.output {
         OutputTimes::Interval(dt) if !(*dt > 0.0 && dt.is_finite()) => {
@@ -230,9 +257,12 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     total.error_test_failures += s.error_test_failures;
     total.nonlinear_failures += s.nonlinear_failures;
     total.root_evals += s.root_evals;
-    total.last_order = s.last_order;
-    total.last_step = s.last_step;
-    total.current_time = s.current_time;
+    // A segment that took no step (a restart right before the end) has no order or step size.
+    if s.steps > 0 {
+        total.last_order = s.last_order;
+        total.last_step = s.last_step;
+        total.current_time = s.current_time;
+    }
 }
 
 /// Fixes the held branch of conditions that sit exactly on their switch at the start.
@@ -304,13 +334,20 @@ impl From<SimError> for LoopError {
 }
 
 impl LoopError {
-    fn into_sim_error(self, model: &CompiledModel) -> SimError {
+    fn into_sim_error<F>(
+        self,
+        model: &CompiledModel,
+        solver: &mut fairway_solver::Solver<F>,
+        opts: &SimOptions,
+    ) -> SimError
+    where
+        F: Resume,
+        F::System: Adapted,
+        Compiled<<F::System as Adapted>::Form>: fault::FlatValues,
+    {
         match self {
-            LoopError::Record(e) => e,
-            LoopError::Solver(source) => SimError::Solver {
-                model: model.name().to_string(),
-                source,
-            },
+            LoopError::Record(e) => fault::explain_output(model, solver, e),
+            LoopError::Solver(source) => fault::explain(model, solver, opts, source),
             LoopError::Zeno {
                 event,
                 t,
@@ -447,6 +484,8 @@ fn run_loop(
                 let next = times.current();
                 if stop || next.is_none() {
                     if changed {
+                        // The segment that ended here counts: a restart zeroes the counters.
+                        add_stats(&mut total, &integ.stats());
                         integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
                         rec.record(integ)?;
                     }
