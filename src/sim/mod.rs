@@ -1,9 +1,10 @@
 //! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
-//! adapters ([`adapter`]), settings ([`options`]), the event loop ([`run`]) and results
-//! ([`result`]).
+//! adapters ([`adapter`]), settings ([`options`]), the simulation loop ([`run`]) with its event
+//! handling (`events`) and results ([`result`]).
 
 pub mod adapter;
 pub mod error;
+mod events;
 pub mod model;
 pub mod options;
 pub mod params;

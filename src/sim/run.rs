@@ -2,14 +2,15 @@
 //! output time, handling events (record, re-initialise, restart, or stop) on the way.
 
 use fairway_solver::{
-    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, Stats, StepOutcome, Tolerances,
+    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, StepOutcome, Tolerances,
 };
 
 use super::adapter::{Adapter, DaeAdapter, Integrator};
 use super::error::SimError;
+use super::events::{EventHandler, Flow, LoopError};
 use super::model::CompiledModel;
 use super::options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
-use super::result::{EventRecord, SimResult};
+use super::result::SimResult;
 use crate::eval::Compiled;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`] and
@@ -202,21 +203,6 @@ fn output_times(o: &SimOptions) -> Vec<f64> {
     ts
 }
 
-fn add_stats(total: &mut Stats, s: &Stats) {
-    total.steps += s.steps;
-    total.residual_evals += s.residual_evals;
-    total.jacobian_residual_evals += s.jacobian_residual_evals;
-    total.jacobian_evals += s.jacobian_evals;
-    total.linear_setups += s.linear_setups;
-    total.nonlinear_iterations += s.nonlinear_iterations;
-    total.error_test_failures += s.error_test_failures;
-    total.nonlinear_failures += s.nonlinear_failures;
-    total.root_evals += s.root_evals;
-    total.last_order = s.last_order;
-    total.last_step = s.last_step;
-    total.current_time = s.current_time;
-}
-
 struct Recorder {
     n_vars: usize,
     outputs: Vec<f64>,
@@ -234,135 +220,6 @@ impl Recorder {
     }
 }
 
-/// Fixes the held branch of conditions that sit exactly on their switch at the start.
-///
-/// SUNDIALS does not report a root function that is exactly zero at the initial time and then
-/// leaves zero, so a condition such as `w < 0` for a joint starting at rest would keep whatever
-/// branch its value at t0 gave, even when the motion goes the other way. The remedy: take one
-/// internal step, read on which side each such function left zero, set those modes, and start
-/// again from the initial point.
-fn settle_initial_modes(
-    model: &CompiledModel,
-    integ: &mut dyn Integrator,
-    first_out: f64,
-    total: &mut Stats,
-) -> Result<(), SolverError> {
-    let n_user = model.events().len();
-    let n_cross = integ.inputs().modes.len();
-    if n_cross == 0 {
-        return Ok(());
-    }
-    let mut yp = vec![0.0; model.slots().len()];
-    let mut g = vec![0.0; n_user + n_cross];
-    integ.derivative(&mut yp);
-    integ.roots(&yp, &mut g);
-    let on_switch: Vec<usize> = (0..n_cross).filter(|&c| g[n_user + c] == 0.0).collect();
-    if on_switch.is_empty() {
-        return Ok(());
-    }
-    let (t0, y0) = (integ.time(), integ.state().to_vec());
-    integ.step(first_out)?;
-    integ.derivative(&mut yp);
-    integ.roots(&yp, &mut g);
-    let mut now = vec![false; n_cross];
-    integ.conditions(&yp, &mut now);
-    for c in on_switch {
-        if g[n_user + c] != 0.0 {
-            integ.inputs().modes[c] = now[c];
-        }
-    }
-    add_stats(total, &integ.stats());
-    integ.restart(t0, &y0, first_out)
-}
-
-/// Why the event loop ended early.
-enum LoopError {
-    /// The integrator failed.
-    Solver(SolverError),
-    /// An event accumulates (see [`ZenoWatch`]).
-    Zeno {
-        event: String,
-        t: f64,
-        count: usize,
-        interval: f64,
-    },
-}
-
-impl From<SolverError> for LoopError {
-    fn from(e: SolverError) -> Self {
-        LoopError::Solver(e)
-    }
-}
-
-impl LoopError {
-    fn into_sim_error(self, model: &CompiledModel) -> SimError {
-        match self {
-            LoopError::Solver(source) => SimError::Solver {
-                model: model.name().to_string(),
-                source,
-            },
-            LoopError::Zeno {
-                event,
-                t,
-                count,
-                interval,
-            } => SimError::Zeno {
-                model: model.name().to_string(),
-                event,
-                t,
-                count,
-                interval,
-            },
-        }
-    }
-}
-
-/// Detects Zeno behaviour: an event whose firings come ever faster towards an accumulation
-/// point (a ball bouncing with restitution below 1 bounces infinitely often before a finite
-/// time). Past that point the integrator cannot resolve the events and the model leaves its
-/// domain silently (the ball falls through the floor), so the run stops with an error instead.
-/// The rule: [`ZENO_FIRINGS`] consecutive firings of one event, each less than
-/// [`ZENO_RATIO`] times the previous interval, the last interval below
-/// [`ZENO_SPAN`] of the simulated span. A periodic event (constant intervals) never trips it.
-struct ZenoWatch {
-    /// Per user event: time of the last firing, last interval, consecutive shrinking firings.
-    last: Vec<(Option<f64>, Option<f64>, usize)>,
-    span: f64,
-}
-
-/// Consecutive geometrically shrinking firings that make an accumulation.
-const ZENO_FIRINGS: usize = 8;
-/// Interval ratio below which a firing counts as shrinking.
-const ZENO_RATIO: f64 = 0.9;
-/// Interval, as a fraction of the simulated span, below which shrinking firings are Zeno.
-const ZENO_SPAN: f64 = 1e-6;
-
-impl ZenoWatch {
-    fn new(n_events: usize, span: f64) -> Self {
-        Self {
-            last: vec![(None, None, 0); n_events],
-            span,
-        }
-    }
-
-    /// Records a firing of event `k` at `t`; returns the interval and count when it is Zeno.
-    fn fired(&mut self, k: usize, t: f64) -> Option<(f64, usize)> {
-        let (last_t, last_dt, count) = &mut self.last[k];
-        if let Some(lt) = *last_t {
-            let dt = t - lt;
-            let shrinking = last_dt.is_some_and(|p| dt < ZENO_RATIO * p);
-            *count = if shrinking { *count + 1 } else { 0 };
-            *last_dt = Some(dt);
-            if *count >= ZENO_FIRINGS && dt < ZENO_SPAN * self.span {
-                *last_t = Some(t);
-                return Some((dt, *count));
-            }
-        }
-        *last_t = Some(t);
-        None
-    }
-}
-
 fn run_loop(
     model: &CompiledModel,
     integ: &mut dyn Integrator,
@@ -371,7 +228,6 @@ fn run_loop(
     solver: &'static str,
 ) -> Result<SimResult, LoopError> {
     let n_y = model.slots().len();
-    let n_user = model.events().len();
     let mut rec = Recorder {
         n_vars: model.n_vars(),
         outputs: vec![0.0; model.dae().n_outputs()],
@@ -379,11 +235,8 @@ fn run_loop(
         times: Vec::with_capacity(times.len() + 1),
         rows: Vec::with_capacity(times.len() + 1),
     };
-    let mut events = Vec::new();
-    let mut total = Stats::default();
-    let mut stopped_by = None;
-    let mut zeno = ZenoWatch::new(n_user, opts.t_end - opts.t_start);
-    settle_initial_modes(model, integ, times[0], &mut total)?;
+    let mut handler = EventHandler::new(model, opts);
+    handler.settle_initial_modes(integ, times[0])?;
     rec.record(integ);
     let mut next = 0;
     while next < times.len() {
@@ -394,72 +247,21 @@ fn run_loop(
             }
             StepOutcome::Root { t, which } => {
                 rec.record(integ);
-                let mut y = integ.state().to_vec();
-                let mut changed = false;
-                let mut stop = false;
-                // Re-initialisations use the values just before the event (all computed from
-                // the same pre-event outputs, so their order does not matter).
-                for (k, (_, name, ev)) in model.events().iter().enumerate() {
-                    if which.get(k).copied().unwrap_or(0) == 0 {
-                        continue;
-                    }
-                    events.push(EventRecord {
-                        t,
-                        name: name.to_string(),
-                    });
-                    if let Some((interval, count)) = zeno.fired(k, t) {
-                        return Err(LoopError::Zeno {
-                            event: name.to_string(),
-                            t,
-                            count,
-                            interval,
-                        });
-                    }
-                    for &(slot, out) in &ev.reinit {
-                        y[slot.index()] = rec.outputs[out];
-                        changed = true;
-                    }
-                    if ev.stop {
-                        stop = true;
-                        stopped_by.get_or_insert_with(|| name.to_string());
-                    }
-                }
-                // A crossing root means its condition switched: flip the held branch.
-                for (c, &w) in which.iter().enumerate().skip(n_user) {
-                    if w != 0 {
-                        let m = &mut integ.inputs().modes[c - n_user];
-                        *m = !*m;
-                        changed = true;
-                    }
-                }
-                // Output times the event landed on are covered by its own rows, and the
-                // integrator must restart towards a later time (IDA's calc_ic and CVODE's stop
-                // time both refuse the current one).
-                while next < times.len() && times[next] <= t {
-                    next += 1;
-                }
-                if stop || next == times.len() {
-                    if changed {
-                        integ.restart(t, &y, t + (opts.t_end - opts.t_start) * 1e-9)?;
-                        rec.record(integ);
-                    }
+                let flow =
+                    handler.on_root(integ, t, &which, times, &mut next, &mut |i| rec.record(i))?;
+                if flow == Flow::Stop {
                     break;
-                }
-                if changed {
-                    add_stats(&mut total, &integ.stats());
-                    integ.restart(t, &y, times[next])?;
-                    rec.record(integ);
                 }
             }
         }
     }
-    add_stats(&mut total, &integ.stats());
+    let (events, stopped_by, stats) = handler.finish(integ);
     Ok(SimResult {
         names: model.vars().as_slice().to_vec(),
         times: rec.times,
         rows: rec.rows,
         events,
-        stats: total,
+        stats,
         solver,
         stopped_by,
     })
