@@ -306,6 +306,28 @@ impl<F: Family> Solver<F> {
         self.set(F::FFI.set_stop_time, t)
     }
 
+    /// Sets the direction each root function is watched in (one entry per root function: `-1`
+    /// falling only, `+1` rising only, `0` both), from the next solve on. An event loop changes
+    /// them as the crossings that matter change.
+    pub fn set_root_directions(&mut self, dirs: &[i32]) -> Result<(), SolverError> {
+        check_len("root directions", dirs.len(), self.root_info.len())?;
+        if dirs.is_empty() {
+            return Ok(());
+        }
+        if let Some(d) = dirs.iter().find(|d| !(-1..=1).contains(*d)) {
+            return Err(SolverError::bad_input(format!(
+                "root direction {d}: expected -1, 0 or 1"
+            )));
+        }
+        // The setter copies the array; the mutable pointer is an API artefact.
+        let mut dirs: Vec<c_int> = dirs.to_vec();
+        let set = F::FFI.set_root_direction;
+        // SAFETY: live memory with root finding initialised for `root_info.len()` functions
+        // (checked non-empty above); `dirs` holds that many entries.
+        let code = unsafe { (set.f)(self.mem(), dirs.as_mut_ptr()) };
+        self.check(set.name, code)
+    }
+
     /// Sets the largest step size (`> 0`, units of `t`).
     pub fn set_max_step(&mut self, h: f64) -> Result<(), SolverError> {
         validate_max_step(h)?;

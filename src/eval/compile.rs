@@ -75,6 +75,9 @@ pub(crate) fn compile(arena: &ExprArena, roots: &[ExprId], ifs: Ifs) -> Result<T
             Symbol::Der(i) => push_load(&mut tape.load_yp, sl, i),
             Symbol::Param(k) => push_load(&mut tape.load_p, sl, k),
             Symbol::Time => tape.load_t = Some(sl),
+            // Rejected by the spec check (the layout maps discrete values onto parameters); a
+            // parameter program never contains one either. The slot keeps its zero.
+            Symbol::Disc(_) => {}
         }
     }
     tape.first_temp = u32::try_from(next).map_err(|_| EvalError::TooLarge { slots: next })?;

@@ -12,6 +12,7 @@ use std::marker::PhantomData;
 
 use super::spec::{Point, TapeStats};
 use super::system::{System, Workspace};
+use crate::expr::{CmpOp, ExprId};
 
 /// The implicit form `F(t, y, y', p) = 0` (residuals; the Jacobian is `dF/dy + cj·dF/dy'`).
 #[derive(Clone, Copy, Debug)]
@@ -69,9 +70,57 @@ impl<K> Compiled<K> {
         self.sys.n_user_roots
     }
 
-    /// Number of distinct event conditions (length of `Point::modes`).
+    /// Number of distinct event conditions (length of `Point::modes`): the continuous ones
+    /// first, then those over parameters only.
     pub fn n_crossings(&self) -> usize {
         self.sys.n_crossings()
+    }
+
+    /// Number of continuous event conditions (the first ones): each has a crossing root function,
+    /// root `n_user_roots() + c` for condition `c`. The others depend on parameters only (which
+    /// include the discrete values on the simulator's layout) and change only at events.
+    pub fn n_crossing_roots(&self) -> usize {
+        self.sys.n_continuous()
+    }
+
+    /// The comparison of each event condition, shape `[n_crossings]`.
+    pub fn condition_ops(&self) -> &[CmpOp] {
+        self.sys.cond_ops()
+    }
+
+    /// Condition `k` as `(cmp, lhs, rhs)`, expressions in the arena the system was compiled from
+    /// (for naming it in messages).
+    pub fn condition(&self, k: usize) -> (CmpOp, ExprId, ExprId) {
+        let c = self.sys.condition(k);
+        (c.cmp, c.lhs, c.rhs)
+    }
+
+    /// Whether the main function, its Jacobian or the outputs read the mode of condition `k`
+    /// (a condition only event values read needs no integrator restart when it changes).
+    pub fn read_by_model(&self, k: usize) -> bool {
+        self.sys.read_by_model(k)
+    }
+
+    /// The event conditions event value `i` reads (held modes), in increasing order.
+    pub fn modes_of_event_value(&self, i: usize) -> &[u32] {
+        self.sys.event_modes(i)
+    }
+
+    /// Number of event values (see `compile_with_events`).
+    pub fn n_event_values(&self) -> usize {
+        self.sys.n_event_values()
+    }
+
+    /// Event values with event branches held by `at.modes`. `out`: shape `[n_event_values]`.
+    pub fn event_values(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.sys.event_values(ws, at, out);
+    }
+
+    /// Makes [`roots`](Self::roots) report the crossing function of continuous condition `c` as
+    /// the constant 1 (`masked`), or as computed again: the simulator masks a condition that can
+    /// change nothing at present, so the integrator does not stop for it.
+    pub fn mask_crossing(&self, ws: &mut Workspace, c: usize, masked: bool) {
+        self.sys.mask(ws, c, masked);
     }
 
     /// All scratch needed by the evaluation methods, sized once.

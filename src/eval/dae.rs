@@ -1,10 +1,10 @@
 //! [`CompiledDae`]: an implicit system `F(t, y, yp, p) = 0` ready for IDA.
 
-use crate::expr::ExprArena;
+use crate::expr::{ExprArena, ExprId};
 
 use super::compiled::{Compiled, Implicit};
 use super::spec::{DaeSpec, EvalError, Location, Point};
-use super::system::{System, Workspace};
+use super::system::{Sources, System, Workspace};
 use super::validate::{check, Layout};
 
 /// A compiled residual DAE `F(t, y, yp, p) = 0` with its Jacobian, root functions and outputs
@@ -19,6 +19,20 @@ impl CompiledDae {
     /// A symbol outside the layout, an id from another arena, a non-square system, or a tape too
     /// large for `u32` register indices.
     pub fn compile(arena: &mut ExprArena, spec: &DaeSpec) -> Result<Self, EvalError> {
+        Self::compile_with_events(arena, spec, &[])
+    }
+
+    /// [`compile`](Self::compile), plus the event values `events` (the simulator's `when`
+    /// conditions' truth values and actions' right-hand sides, over the same layout), evaluated
+    /// with held modes by [`event_values`](Compiled::event_values).
+    ///
+    /// # Errors
+    /// As [`compile`](Self::compile); an event value is checked like an output.
+    pub fn compile_with_events(
+        arena: &mut ExprArena,
+        spec: &DaeSpec,
+        events: &[ExprId],
+    ) -> Result<Self, EvalError> {
         if spec.residuals.len() != spec.n_y {
             return Err(EvalError::NotSquare {
                 equations: spec.residuals.len(),
@@ -33,15 +47,14 @@ impl CompiledDae {
         check(arena, &spec.residuals, layout, Location::Residual)?;
         check(arena, &spec.roots, layout, Location::Root)?;
         check(arena, &spec.outputs, layout, Location::Output)?;
-        let sys = System::build(
-            arena,
-            spec.n_y,
-            spec.n_p,
-            &spec.residuals,
-            &spec.roots,
-            &spec.outputs,
-            true,
-        )?;
+        check(arena, events, layout, Location::EventValue)?;
+        let src = Sources {
+            main: &spec.residuals,
+            user_roots: &spec.roots,
+            outputs: &spec.outputs,
+            events,
+        };
+        let sys = System::build(arena, spec.n_y, spec.n_p, src, true)?;
         Ok(Self::new(sys))
     }
 

@@ -4,8 +4,12 @@
 //! Between events the integrator must see a smooth function, so an `IfKind::Event` node is not
 //! decided by its comparison during residual evaluation: the branch is *held* in `modes[k]`, and
 //! the root finder watches the crossing function `lhs - rhs` to tell the driver when to flip it.
-//! Identical `(cmp, lhs, rhs)` triples share one index `k`, numbered in increasing order of the
-//! first `if` node that uses them (deterministic for a given arena).
+//! Identical `(cmp, lhs, rhs)` triples share one index `k`. Conditions whose sides depend on time
+//! or the unknowns (*continuous* ones) come first, each with a crossing root function; those
+//! over parameters only (the layout puts discrete values among the parameters) follow and get
+//! no root function: they change only at events, where the simulator re-evaluates them. Within
+//! each group, conditions are numbered in increasing order of the first `if` node that uses them
+//! (deterministic for a given arena).
 //!
 //! Under held semantics an event `if`'s `lhs`/`rhs` are not evaluated at all (they feed only the
 //! root functions), so conditions nested inside another condition's sides get no mode of their own
@@ -13,7 +17,7 @@
 
 use std::collections::HashMap;
 
-use crate::expr::{CmpOp, ExprArena, ExprId, IfKind, Node};
+use crate::expr::{CmpOp, ExprArena, ExprId, IfKind, Node, Symbol};
 
 /// One distinct event-guarded comparison `lhs cmp rhs`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -29,15 +33,18 @@ pub(crate) struct Condition {
 /// The numbered event conditions of a system.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Conditions {
-    /// Condition `k` is `list[k]`.
+    /// Condition `k` is `list[k]`: the continuous ones, then those over parameters only.
     pub list: Vec<Condition>,
+    /// How many of `list` are continuous (have a crossing root function).
+    pub n_continuous: usize,
     index: HashMap<Condition, u32>,
 }
 
 impl Conditions {
     /// Collects every event condition reached from `roots` under held semantics.
     pub fn collect(arena: &ExprArena, roots: &[ExprId]) -> Self {
-        let mut out = Self::default();
+        let mut seen = std::collections::HashSet::new();
+        let (mut continuous, mut discrete) = (Vec::new(), Vec::new());
         for id in reachable(arena, roots, IfSemantics::Held) {
             if let Node::If {
                 kind: IfKind::Event,
@@ -48,14 +55,32 @@ impl Conditions {
             } = arena.node(id)
             {
                 let c = Condition { cmp, lhs, rhs };
-                if !out.index.contains_key(&c) {
-                    let k = out.list.len() as u32;
-                    out.list.push(c);
-                    out.index.insert(c, k);
+                if seen.insert(c) {
+                    let params_only = arena
+                        .symbols(lhs)
+                        .into_iter()
+                        .chain(arena.symbols(rhs))
+                        .all(|s| matches!(s, Symbol::Param(_)));
+                    if params_only {
+                        discrete.push(c);
+                    } else {
+                        continuous.push(c);
+                    }
                 }
             }
         }
-        out
+        let n_continuous = continuous.len();
+        let list: Vec<Condition> = continuous.into_iter().chain(discrete).collect();
+        let index = list
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| (c, k as u32))
+            .collect();
+        Self {
+            list,
+            n_continuous,
+            index,
+        }
     }
 
     /// The mode index of a condition, if it was collected.

@@ -41,7 +41,7 @@ impl JacobianPlan {
                 let (col, is_der) = match s {
                     Symbol::Var(j) => (j, false),
                     Symbol::Der(j) => (j, true),
-                    Symbol::Param(_) | Symbol::Time => continue,
+                    Symbol::Param(_) | Symbol::Disc(_) | Symbol::Time => continue,
                 };
                 let e = entries.entry((col, row)).or_insert((zero, zero));
                 if is_der {

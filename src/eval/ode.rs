@@ -1,10 +1,10 @@
 //! [`CompiledOde`]: an explicit system `y' = f(t, y, p)` ready for CVODE.
 
-use crate::expr::{ExprArena, Symbol};
+use crate::expr::{ExprArena, ExprId, Symbol};
 
 use super::compiled::{Compiled, Explicit};
 use super::spec::{EvalError, Location, OdeSpec, Point};
-use super::system::{System, Workspace};
+use super::system::{Sources, System, Workspace};
 use super::validate::{check, Layout};
 
 /// A compiled explicit ODE `y' = f(t, y, p)` with its Jacobian `df/dy`, root functions and
@@ -20,6 +20,20 @@ impl CompiledOde {
     /// `Der(_)` in a right-hand side, a symbol outside the layout, an id from another arena, a
     /// non-square system, or a tape too large for `u32` register indices.
     pub fn compile(arena: &mut ExprArena, spec: &OdeSpec) -> Result<Self, EvalError> {
+        Self::compile_with_events(arena, spec, &[])
+    }
+
+    /// [`compile`](Self::compile), plus the event values `events` (as for
+    /// [`CompiledDae::compile_with_events`](super::CompiledDae::compile_with_events); a
+    /// `Der(i)` in them is replaced by `rhs[i]`).
+    ///
+    /// # Errors
+    /// As [`compile`](Self::compile); an event value is checked like an output.
+    pub fn compile_with_events(
+        arena: &mut ExprArena,
+        spec: &OdeSpec,
+        events: &[ExprId],
+    ) -> Result<Self, EvalError> {
         if spec.rhs.len() != spec.n_y {
             return Err(EvalError::NotSquare {
                 equations: spec.rhs.len(),
@@ -38,6 +52,7 @@ impl CompiledOde {
         };
         check(arena, &spec.roots, rates, Location::Root)?;
         check(arena, &spec.outputs, rates, Location::Output)?;
+        check(arena, events, rates, Location::EventValue)?;
         let rhs = spec.rhs.clone();
         let mut by_rhs = |s: Symbol| match s {
             Symbol::Der(i) => Some(rhs[i as usize]),
@@ -45,9 +60,14 @@ impl CompiledOde {
         };
         let roots = arena.substitute_all(&spec.roots, &mut by_rhs);
         let outputs = arena.substitute_all(&spec.outputs, &mut by_rhs);
-        let sys = System::build(
-            arena, spec.n_y, spec.n_p, &spec.rhs, &roots, &outputs, false,
-        )?;
+        let events = arena.substitute_all(events, &mut by_rhs);
+        let src = Sources {
+            main: &spec.rhs,
+            user_roots: &roots,
+            outputs: &outputs,
+            events: &events,
+        };
+        let sys = System::build(arena, spec.n_y, spec.n_p, src, false)?;
         Ok(Self::new(sys))
     }
 

@@ -65,6 +65,8 @@ pub enum Location {
     Root(usize),
     /// `outputs[i]`.
     Output(usize),
+    /// Event value `i` (a `when` condition or an action's right-hand side).
+    EventValue(usize),
 }
 
 impl fmt::Display for Location {
@@ -74,6 +76,7 @@ impl fmt::Display for Location {
             Location::Rhs(i) => write!(f, "right-hand side {i}"),
             Location::Root(i) => write!(f, "root function {i}"),
             Location::Output(i) => write!(f, "output {i}"),
+            Location::EventValue(i) => write!(f, "event value {i}"),
         }
     }
 }
@@ -110,6 +113,15 @@ pub enum EvalError {
         index: u32,
         /// The layout's number of parameters.
         n_p: usize,
+    },
+    /// A discrete value (`Symbol::Disc`): the layout places discrete values after the
+    /// parameters (`Param(n_params + j)`), so none may reach the evaluator.
+    #[error("{location} uses the discrete value Disc({index}), which the layout should have placed among the parameters")]
+    DiscreteSymbol {
+        /// Where the symbol was found.
+        location: Location,
+        /// The offending index.
+        index: u32,
     },
     /// An ODE right-hand side mentions a derivative.
     #[error("{location} uses Der({index}); an ODE right-hand side must not contain derivatives")]
@@ -169,6 +181,8 @@ pub struct TapeStats {
     pub outputs: TapeSize,
     /// Direct evaluation of the event conditions' two sides.
     pub conditions: TapeSize,
+    /// Event values: the `when` conditions' truth values and the actions' right-hand sides.
+    pub events: TapeSize,
     /// Structural non-zeros of the Jacobian.
     pub jacobian_nonzeros: usize,
 }

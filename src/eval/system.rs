@@ -1,19 +1,39 @@
 //! The machinery shared by [`CompiledDae`](super::CompiledDae) and
-//! [`CompiledOde`](super::CompiledOde): five tapes, the Jacobian epilogue, and the workspace.
+//! [`CompiledOde`](super::CompiledOde): six tapes, the Jacobian epilogue, and the workspace.
 //!
 //! Build order: Jacobian plan (needs the arena mutably) → event conditions over everything
-//! evaluated with held modes (main function, outputs, partials) → crossing functions
-//! `lhs - rhs` → compile the tapes.
+//! evaluated with held modes (main function, outputs, partials, event values) → crossing
+//! functions `lhs - rhs` of the continuous conditions → compile the tapes.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::expr::{CmpOp, ExprArena, ExprId};
+use crate::expr::{CmpOp, ExprArena, ExprId, IfKind, Node};
 
 use super::compile::{compile, Ifs};
-use super::events::Conditions;
+use super::events::{reachable, Condition, Conditions, IfSemantics};
 use super::jacobian::JacobianPlan;
 use super::spec::{EvalError, Point, TapeStats};
-use super::tape::{Slot, Tape};
+use super::tape::{Instr, Slot, Tape};
+
+/// The conditions `e` reads under held semantics, in increasing order.
+fn modes_read(arena: &ExprArena, e: ExprId, conditions: &Conditions) -> Vec<u32> {
+    let mut ks: Vec<u32> = reachable(arena, &[e], IfSemantics::Held)
+        .into_iter()
+        .filter_map(|id| match arena.node(id) {
+            Node::If {
+                kind: IfKind::Event,
+                cmp,
+                lhs,
+                rhs,
+                ..
+            } => conditions.mode_of(&Condition { cmp, lhs, rhs }),
+            _ => None,
+        })
+        .collect();
+    ks.sort_unstable();
+    ks.dedup();
+    ks
+}
 
 /// Gives every compiled system a distinct id so a workspace made for another one is caught.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -30,6 +50,23 @@ pub struct Workspace {
     roots: Vec<f64>,
     outputs: Vec<f64>,
     conds: Vec<f64>,
+    events: Vec<f64>,
+    /// Crossing functions evaluated as the constant 1 (no crossing) while set, shape
+    /// `[n_crossing_roots]`: the simulator masks conditions that can change nothing.
+    masked: Vec<bool>,
+}
+
+/// The expressions a system is compiled from, over one layout.
+#[derive(Clone, Copy)]
+pub(crate) struct Sources<'a> {
+    /// Residuals or right-hand sides.
+    pub main: &'a [ExprId],
+    /// User root functions.
+    pub user_roots: &'a [ExprId],
+    /// Recorded outputs.
+    pub outputs: &'a [ExprId],
+    /// Event values.
+    pub events: &'a [ExprId],
 }
 
 /// Everything compiled from one spec.
@@ -53,6 +90,16 @@ pub(crate) struct System {
     /// Results are `lhs_0, rhs_0, lhs_1, rhs_1, ...`.
     conds: Tape,
     cond_ops: Vec<CmpOp>,
+    /// The conditions, for naming them.
+    cond_list: Vec<Condition>,
+    /// How many conditions are continuous (the first ones; each has a crossing root).
+    n_continuous: usize,
+    /// Whether the main function, its Jacobian or the outputs read each condition's mode.
+    read_by_model: Vec<bool>,
+    /// Event values (conditions' truth values and actions' right-hand sides), held modes.
+    events: Tape,
+    /// The conditions each event value reads, in increasing order.
+    event_modes: Vec<Vec<u32>>,
 }
 
 impl System {
@@ -62,11 +109,15 @@ impl System {
         arena: &mut ExprArena,
         n_y: usize,
         n_p: usize,
-        main: &[ExprId],
-        user_roots: &[ExprId],
-        outputs: &[ExprId],
+        src: Sources<'_>,
         with_der: bool,
     ) -> Result<Self, EvalError> {
+        let Sources {
+            main,
+            user_roots,
+            outputs,
+            events,
+        } = src;
         let plan = JacobianPlan::new(arena, main);
         let mut jac_roots = vec![plan.zero];
         jac_roots.extend_from_slice(&plan.dy);
@@ -77,20 +128,32 @@ impl System {
             .iter()
             .chain(outputs)
             .chain(&jac_roots)
+            .chain(events)
             .copied()
             .collect();
         let conditions = Conditions::collect(arena, &held);
 
         let mut all_roots = user_roots.to_vec();
         let mut sides = Vec::with_capacity(2 * conditions.len());
-        for c in &conditions.list {
-            all_roots.push(arena.sub(c.lhs, c.rhs));
+        for (k, c) in conditions.list.iter().enumerate() {
+            if k < conditions.n_continuous {
+                all_roots.push(arena.sub(c.lhs, c.rhs));
+            }
             sides.push(c.lhs);
             sides.push(c.rhs);
         }
 
         let main_tape = compile(arena, main, Ifs::Held(&conditions))?;
         let jac = compile(arena, &jac_roots, Ifs::Held(&conditions))?;
+        let outputs = compile(arena, outputs, Ifs::Held(&conditions))?;
+        let mut read_by_model = vec![false; conditions.len()];
+        for tape in [&main_tape, &jac, &outputs] {
+            for ins in &tape.instrs {
+                if let Instr::SelectMode(k, _, _) = ins {
+                    read_by_model[*k as usize] = true;
+                }
+            }
+        }
         let nnz = plan.pattern.len();
         let jac_y = jac.results[1..1 + nnz].to_vec();
         let jac_yp = if with_der {
@@ -116,10 +179,53 @@ impl System {
             dense_index,
             roots: compile(arena, &all_roots, Ifs::Direct)?,
             n_user_roots: user_roots.len(),
-            outputs: compile(arena, outputs, Ifs::Held(&conditions))?,
+            outputs,
             conds: compile(arena, &sides, Ifs::Direct)?,
             cond_ops: conditions.list.iter().map(|c| c.cmp).collect(),
+            cond_list: conditions.list.clone(),
+            n_continuous: conditions.n_continuous,
+            read_by_model,
+            events: compile(arena, events, Ifs::Held(&conditions))?,
+            event_modes: events
+                .iter()
+                .map(|&e| modes_read(arena, e, &conditions))
+                .collect(),
         })
+    }
+
+    pub fn event_modes(&self, i: usize) -> &[u32] {
+        &self.event_modes[i]
+    }
+
+    pub fn n_continuous(&self) -> usize {
+        self.n_continuous
+    }
+
+    pub fn cond_ops(&self) -> &[CmpOp] {
+        &self.cond_ops
+    }
+
+    pub fn condition(&self, k: usize) -> Condition {
+        self.cond_list[k]
+    }
+
+    pub fn read_by_model(&self, k: usize) -> bool {
+        self.read_by_model[k]
+    }
+
+    pub fn n_event_values(&self) -> usize {
+        self.events.results.len()
+    }
+
+    pub fn event_values(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
+        self.check(ws);
+        Self::eval(&self.events, &mut ws.events, at, out);
+    }
+
+    /// Masks (or unmasks) the crossing root of continuous condition `c`.
+    pub fn mask(&self, ws: &mut Workspace, c: usize, masked: bool) {
+        self.check(ws);
+        ws.masked[c] = masked;
     }
 
     pub fn n_roots(&self) -> usize {
@@ -146,6 +252,8 @@ impl System {
             roots: self.roots.new_regs(),
             outputs: self.outputs.new_regs(),
             conds: self.conds.new_regs(),
+            events: self.events.new_regs(),
+            masked: vec![false; self.n_continuous],
         }
     }
 
@@ -171,6 +279,12 @@ impl System {
     pub fn roots(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
         self.check(ws);
         Self::eval(&self.roots, &mut ws.roots, at, out);
+        let crossings = &mut out[self.n_user_roots..];
+        for (g, &m) in crossings.iter_mut().zip(&ws.masked) {
+            if m {
+                *g = 1.0;
+            }
+        }
     }
 
     pub fn outputs(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
@@ -243,6 +357,7 @@ impl System {
             roots: self.roots.size(),
             outputs: self.outputs.size(),
             conditions: self.conds.size(),
+            events: self.events.size(),
             jacobian_nonzeros: self.pattern.len(),
         }
     }

@@ -52,6 +52,7 @@ impl Inputs {
             Symbol::Var(i) => self.y[i as usize],
             Symbol::Der(i) => self.yp[i as usize],
             Symbol::Param(k) => self.p[k as usize],
+            Symbol::Disc(_) => f64::NAN,
         }
     }
 }

@@ -63,6 +63,9 @@ pub(crate) fn check(
                     });
                 }
                 Symbol::Param(_) => {}
+                Symbol::Disc(index) => {
+                    return Err(EvalError::DiscreteSymbol { location, index });
+                }
             }
         }
     }

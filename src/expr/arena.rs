@@ -37,6 +37,9 @@ pub enum Symbol {
     Der(u32),
     /// A parameter: constant during a simulation, changeable between simulations.
     Param(u32),
+    /// A discrete value: constant between events, changed only by an event's assignment (a
+    /// mode, a latch, a counter), or a `pre()` value. Not an unknown of the equations.
+    Disc(u32),
 }
 
 /// Functions of one argument.
@@ -376,6 +379,11 @@ impl ExprArena {
     /// Shorthand for `symbol(Symbol::Param(i))`.
     pub fn param(&mut self, i: u32) -> ExprId {
         self.symbol(Symbol::Param(i))
+    }
+
+    /// Shorthand for `symbol(Symbol::Disc(i))`.
+    pub fn disc(&mut self, i: u32) -> ExprId {
+        self.symbol(Symbol::Disc(i))
     }
 
     /// Shorthand for `symbol(Symbol::Time)`.

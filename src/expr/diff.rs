@@ -184,7 +184,7 @@ pub fn time_derivative(arena: &mut ExprArena, e: ExprId) -> Result<ExprId, DiffE
                 let dv = arena.der(v);
                 terms.push(arena.mul(p, dv));
             }
-            Symbol::Param(_) | Symbol::Der(_) => {}
+            Symbol::Param(_) | Symbol::Disc(_) | Symbol::Der(_) => {}
         }
     }
     Ok(arena.sum(terms))

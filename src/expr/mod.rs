@@ -12,7 +12,7 @@ pub mod solve;
 pub use arena::{BinaryOp, CmpOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
 pub use diff::{derivative, partials, time_derivative, DiffError};
 pub use parse::{
-    parse_condition, parse_equation, parse_expr, referenced_names, ParseError, ParseErrorKind,
-    Resolver, Span,
+    parse_condition, parse_condition_value, parse_equation, parse_expr, referenced_names,
+    ParseError, ParseErrorKind, Resolve, Resolver, Span,
 };
 pub use solve::{solve_linear, LinearSolution};

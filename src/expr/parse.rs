@@ -3,7 +3,12 @@
 //! Grammar (lowest to highest precedence):
 //! ```text
 //! equation   := expr '=' expr
-//! condition  := expr cmp expr                       cmp := '<' | '<=' | '>' | '>='
+//! condition  := conj ('or' conj)*
+//! conj       := neg ('and' neg)*
+//! neg        := 'not' neg | catom
+//! catom      := 'true' | 'false' | boolean | '(' condition ')' | expr cmp expr
+//! boolean    := name | 'pre' '(' name ')'            (a name the resolver knows as a Boolean)
+//! cmp        := '<' | '<=' | '>' | '>='
 //! expr       := term (('+' | '-') term)*            left-associative
 //! term       := unary (('*' | '/') unary)*          left-associative
 //! unary      := ('-' | '+') unary | power           -a*b = (-a)*b, but -x^2 = -(x^2)
@@ -14,9 +19,16 @@
 //! ```
 //! Builtin names: `time`, `pi`; functions `sqrt exp log sin cos tan asin acos atan sinh cosh
 //! tanh abs sign` (one argument), `atan2 min max pow` (two), `der(e)` (the time derivative of any
-//! expression; `der` of a variable is the `Der` leaf) and `if(cond, a, b)` where `cond` is
-//! `expr cmp expr` (event-guarded) or `noevent(expr cmp expr)`. Every other name goes to the
-//! caller's resolver, so the parser knows nothing about components or units.
+//! expression; `der` of a variable is the `Der` leaf), `pre(name)` (the value before the current
+//! event, from the resolver) and `if(cond, a, b)` where `cond` is a condition (event-guarded) or
+//! `noevent(condition)`. Every other name goes to the caller's resolver ([`Resolve`]), so the
+//! parser knows nothing about components or units. `and`, `or`, `not`, `true` and `false` are
+//! words of conditions only.
+//!
+//! A condition is lowered into `if` nodes with a single comparison each, so the arena and the
+//! evaluator know only comparisons: `if(p and q, a, b)` is `if(p, if(q, a, b), b)`, `or` and
+//! `not` likewise, and a Boolean `v` (its value 1 or 0) is the comparison `v > 0.5`. A condition
+//! written on its own (an event's `when`) is its truth value `if(condition, 1, 0)`.
 //!
 //! Errors carry the byte span of the offending token. Nesting is limited to
 //! [`MAX_DEPTH`] levels so hostile input cannot overflow the stack.
@@ -105,9 +117,18 @@ pub enum ParseErrorKind {
         /// The comparison operator.
         op: &'static str,
     },
-    /// `if()` whose first argument is not a comparison.
-    #[error("the condition of if() must be a comparison `a < b` (or <=, >, >=)")]
+    /// A condition operand that is neither a comparison nor a Boolean.
+    #[error(
+        "a condition must be a comparison `a < b` (or <=, >, >=) or a Boolean, combined with \
+         and, or, not"
+    )]
     MissingComparison,
+    /// `and`, `or`, `not`, `true` or `false` where a value is required.
+    #[error("`{word}` belongs in a condition (of if() or of an event), not in a value")]
+    LogicOutsideCondition {
+        /// The word.
+        word: String,
+    },
     /// A chain such as `a < b < c`.
     #[error("comparisons cannot be chained")]
     ChainedComparison,
@@ -136,10 +157,49 @@ pub enum ParseErrorKind {
     TooDeep,
 }
 
-/// Turns a (dotted) name into the expression it stands for: usually a symbol leaf, but a constant
-/// or any expression is fine. Gets the arena to build it in, and the name's span for its own
-/// bookkeeping; returns a message saying why not if the name is unknown.
-pub type Resolver<'a> = dyn FnMut(&str, Span, &mut ExprArena) -> Result<ExprId, String> + 'a;
+/// Turns the names of a text into expressions. Each method gets the arena to build in and the
+/// name's span for its own bookkeeping, and returns a message saying why not if it cannot.
+///
+/// Any closure `FnMut(&str, Span, &mut ExprArena) -> Result<ExprId, String>` is a resolver of
+/// values that knows no `pre()` and no Booleans.
+pub trait Resolve {
+    /// A (dotted) name used as a value: usually a symbol leaf, but a constant or any expression
+    /// is fine.
+    fn value(&mut self, name: &str, span: Span, arena: &mut ExprArena) -> Result<ExprId, String>;
+
+    /// `pre(name)`: the value of `name` before the current event.
+    fn pre(&mut self, name: &str, span: Span, arena: &mut ExprArena) -> Result<ExprId, String> {
+        let _ = (span, arena);
+        Err(format!("pre({name}) is not available here"))
+    }
+
+    /// A name used as a condition on its own (`locked`, or `pre(locked)` when `pre`): its truth
+    /// value, an expression that is 1 where it holds and 0 elsewhere.
+    fn truth(
+        &mut self,
+        name: &str,
+        pre: bool,
+        span: Span,
+        arena: &mut ExprArena,
+    ) -> Result<ExprId, String> {
+        let _ = (pre, span, arena);
+        Err(format!(
+            "`{name}` is not a Boolean; a condition needs a comparison such as `{name} > 0`"
+        ))
+    }
+}
+
+impl<F> Resolve for F
+where
+    F: FnMut(&str, Span, &mut ExprArena) -> Result<ExprId, String>,
+{
+    fn value(&mut self, name: &str, span: Span, arena: &mut ExprArena) -> Result<ExprId, String> {
+        self(name, span, arena)
+    }
+}
+
+/// The resolver a parse function takes.
+pub type Resolver<'a> = dyn Resolve + 'a;
 
 /// Parses an expression.
 ///
@@ -195,6 +255,25 @@ pub fn parse_condition(
     Ok(c)
 }
 
+/// Parses a condition (comparisons, Booleans, `true`/`false`, combined with `and`, `or`, `not`
+/// and parentheses) into its truth value: an expression that is 1 where the condition holds and
+/// 0 elsewhere, its comparisons event-guarded (see the module docs for the lowering).
+///
+/// # Errors
+/// As [`parse_expr`], plus [`ParseErrorKind::MissingComparison`] for an operand that is neither
+/// a comparison nor a Boolean, and [`ParseErrorKind::ChainedComparison`].
+pub fn parse_condition_value(
+    text: &str,
+    arena: &mut ExprArena,
+    resolve: &mut Resolver,
+) -> Result<ExprId, ParseError> {
+    let mut p = Parser::new(text, arena, resolve)?;
+    let c = p.condition()?;
+    p.expect_end()?;
+    let (one, zero) = (p.arena.constant(1.0), p.arena.constant(0.0));
+    Ok(p.lower(IfKind::Event, &c, one, zero))
+}
+
 /// The names an expression text references, each occurrence with its span, in text order
 /// (duplicates kept), without resolving them. Builtins (`time`, `pi`, function names in calls)
 /// are excluded. Used to order parameter definitions by dependency.
@@ -241,6 +320,27 @@ fn lookup(name: &str) -> Option<Func> {
         "pow" => Func::Binary(BinaryOp::Pow, "pow"),
         _ => return None,
     })
+}
+
+/// A parsed condition before it is lowered into `if` nodes.
+enum Cond {
+    /// `lhs cmp rhs`.
+    Rel(CmpOp, ExprId, ExprId),
+    /// A truth value (1 or 0) from the resolver: holds when it is above one half.
+    Truth(ExprId),
+    /// `true` or `false`.
+    Const(bool),
+    /// `not c`.
+    Not(Box<Cond>),
+    /// `a and b`.
+    And(Box<Cond>, Box<Cond>),
+    /// `a or b`.
+    Or(Box<Cond>, Box<Cond>),
+}
+
+/// Whether `name` is one of the words of conditions.
+fn is_logic_word(name: &str) -> bool {
+    matches!(name, "and" | "or" | "not" | "true" | "false")
 }
 
 struct Parser<'t, 'a, 'r> {
@@ -429,18 +529,176 @@ impl<'t, 'a, 'r> Parser<'t, 'a, 'r> {
                 match name {
                     "time" => Ok(self.arena.time()),
                     "pi" => Ok(self.arena.constant(std::f64::consts::PI)),
-                    _ => (self.resolve)(name, t.span, self.arena).map_err(|message| {
-                        self.err_at(
-                            t.span,
-                            ParseErrorKind::Unresolved {
-                                name: name.to_owned(),
-                                message,
-                            },
-                        )
-                    }),
+                    _ if is_logic_word(name) => Err(self.err_at(
+                        t.span,
+                        ParseErrorKind::LogicOutsideCondition {
+                            word: name.to_owned(),
+                        },
+                    )),
+                    _ => {
+                        let r = self.resolve.value(name, t.span, self.arena);
+                        r.map_err(|message| self.unresolved(name, t.span, message))
+                    }
                 }
             }
             _ => Err(self.unexpected("a number, a name or `(`")),
+        }
+    }
+
+    fn unresolved(&self, name: &str, span: Span, message: String) -> ParseError {
+        self.err_at(
+            span,
+            ParseErrorKind::Unresolved {
+                name: name.to_owned(),
+                message,
+            },
+        )
+    }
+
+    /// Whether the current token is the word `w`.
+    fn at_word(&self, w: &str) -> bool {
+        let t = self.peek();
+        t.tok == Tok::Name && &self.text[t.span.start..t.span.end] == w
+    }
+
+    /// Whether token `i` ends a condition operand: `and`, `or`, `)`, `,` or the end.
+    fn ends_operand(&self, i: usize) -> bool {
+        let Some(t) = self.toks.get(i) else {
+            return true;
+        };
+        match t.tok {
+            Tok::RParen | Tok::Comma | Tok::End => true,
+            Tok::Name => matches!(&self.text[t.span.start..t.span.end], "and" | "or"),
+            _ => false,
+        }
+    }
+
+    /// `conj ('or' conj)*`.
+    fn condition(&mut self) -> Result<Cond, ParseError> {
+        let mut c = self.conjunction()?;
+        while self.at_word("or") {
+            self.pos += 1;
+            let r = self.conjunction()?;
+            c = Cond::Or(Box::new(c), Box::new(r));
+        }
+        Ok(c)
+    }
+
+    /// `neg ('and' neg)*`.
+    fn conjunction(&mut self) -> Result<Cond, ParseError> {
+        let mut c = self.negation()?;
+        while self.at_word("and") {
+            self.pos += 1;
+            let r = self.negation()?;
+            c = Cond::And(Box::new(c), Box::new(r));
+        }
+        Ok(c)
+    }
+
+    /// `'not' neg | catom`.
+    fn negation(&mut self) -> Result<Cond, ParseError> {
+        self.enter()?;
+        let r = if self.at_word("not") {
+            self.pos += 1;
+            self.negation().map(|c| Cond::Not(Box::new(c)))
+        } else {
+            self.condition_atom()
+        };
+        self.depth -= 1;
+        r
+    }
+
+    /// `true`, `false`, a Boolean, a parenthesised condition or a comparison. A `(` opens a
+    /// condition when the token after its `)` ends the operand (`(a < b) and c`); otherwise it
+    /// belongs to the left side of a comparison (`(a + b) < c`).
+    fn condition_atom(&mut self) -> Result<Cond, ParseError> {
+        let t = self.peek();
+        if t.tok == Tok::Name && self.ends_operand(self.pos + 1) {
+            let name = &self.text[t.span.start..t.span.end];
+            match name {
+                "true" | "false" => {
+                    self.pos += 1;
+                    return Ok(Cond::Const(name == "true"));
+                }
+                _ if !is_logic_word(name) => {
+                    self.pos += 1;
+                    let r = self.resolve.truth(name, false, t.span, self.arena);
+                    return r
+                        .map(Cond::Truth)
+                        .map_err(|m| self.unresolved(name, t.span, m));
+                }
+                _ => {}
+            }
+        }
+        if self.at_word("pre")
+            && self.toks.get(self.pos + 1).map(|n| n.tok) == Some(Tok::LParen)
+            && self.toks.get(self.pos + 2).map(|n| n.tok) == Some(Tok::Name)
+            && self.toks.get(self.pos + 3).map(|n| n.tok) == Some(Tok::RParen)
+            && self.ends_operand(self.pos + 4)
+        {
+            let n = self.toks[self.pos + 2].span;
+            let name = &self.text[n.start..n.end];
+            let span = Span {
+                start: t.span.start,
+                end: self.toks[self.pos + 3].span.end,
+            };
+            self.pos += 4;
+            let r = self.resolve.truth(name, true, span, self.arena);
+            return r
+                .map(Cond::Truth)
+                .map_err(|m| self.unresolved(name, span, m));
+        }
+        if t.tok == Tok::LParen {
+            if let Some(close) = self.matching_paren(self.pos) {
+                if self.ends_operand(close + 1) {
+                    self.pos += 1;
+                    let c = self.condition()?;
+                    self.close(t.span)?;
+                    return Ok(c);
+                }
+            }
+        }
+        let (cmp, lhs, rhs) = self.comparison(t.span)?;
+        Ok(Cond::Rel(cmp, lhs, rhs))
+    }
+
+    /// The index of the `)` matching the `(` at token `open`, if there is one.
+    fn matching_paren(&self, open: usize) -> Option<usize> {
+        let mut depth = 0usize;
+        for (i, t) in self.toks.iter().enumerate().skip(open) {
+            match t.tok {
+                Tok::LParen => depth += 1,
+                Tok::RParen => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return Some(i);
+                    }
+                }
+                _ => {}
+            }
+        }
+        None
+    }
+
+    /// `if(c, a, b)` as `if` nodes with one comparison each (see the module docs).
+    fn lower(&mut self, kind: IfKind, c: &Cond, a: ExprId, b: ExprId) -> ExprId {
+        match c {
+            Cond::Rel(cmp, l, r) => self.arena.if_then_else(kind, *cmp, *l, *r, a, b),
+            Cond::Truth(v) => {
+                let half = self.arena.constant(0.5);
+                self.arena.if_then_else(kind, CmpOp::Gt, *v, half, a, b)
+            }
+            Cond::Const(true) => a,
+            Cond::Const(false) => b,
+            Cond::Not(c) => self.lower(kind, c, b, a),
+            Cond::And(p, q) => {
+                let inner = self.lower(kind, q, a, b);
+                self.lower(kind, p, inner, b)
+            }
+            Cond::Or(p, q) => {
+                let inner = self.lower(kind, q, a, b);
+                self.lower(kind, p, a, inner)
+            }
         }
     }
 
@@ -462,6 +720,18 @@ impl<'t, 'a, 'r> Parser<'t, 'a, 'r> {
         match name {
             "if" => self.if_call(open, name_span),
             "noevent" => Err(self.err_at(name_span, ParseErrorKind::NoeventOutsideIf)),
+            "pre" => {
+                let t = self.peek();
+                if t.tok != Tok::Name {
+                    return Err(self.unexpected("a variable name inside pre()"));
+                }
+                self.pos += 1;
+                self.close(open)?;
+                let inner = &self.text[t.span.start..t.span.end];
+                let span = self.span_from(name_span);
+                let r = self.resolve.pre(inner, span, self.arena);
+                r.map_err(|m| self.unresolved(inner, span, m))
+            }
             "der" => {
                 let args = self.args(open, "der", 1, name_span)?;
                 let span = self.span_from(name_span);
@@ -567,18 +837,17 @@ impl<'t, 'a, 'r> Parser<'t, 'a, 'r> {
         let noevent = t.tok == Tok::Name
             && &self.text[t.span.start..t.span.end] == "noevent"
             && self.toks.get(self.pos + 1).map(|n| n.tok) == Some(Tok::LParen);
-        let (kind, (cmp, lhs, rhs)) = if noevent {
+        let (kind, cond) = if noevent {
             self.pos += 1;
             let inner_open = self.bump().span;
-            let start = self.peek().span;
-            let c = self.comparison(start)?;
+            let c = self.condition()?;
             self.close(inner_open)?;
             (IfKind::NoEvent, c)
         } else if t.tok == Tok::RParen {
             self.pos += 1;
             return Err(self.arity_error("if", 3, 0, name_span));
         } else {
-            (IfKind::Event, self.comparison(t.span)?)
+            (IfKind::Event, self.condition()?)
         };
         let mut branches = Vec::with_capacity(2);
         while self.peek().tok == Tok::Comma {
@@ -587,9 +856,7 @@ impl<'t, 'a, 'r> Parser<'t, 'a, 'r> {
         }
         self.close_args(open)?;
         self.check_arity("if", 3, branches.len() + 1, name_span)?;
-        Ok(self
-            .arena
-            .if_then_else(kind, cmp, lhs, rhs, branches[0], branches[1]))
+        Ok(self.lower(kind, &cond, branches[0], branches[1]))
     }
 }
 

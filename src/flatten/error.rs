@@ -7,6 +7,18 @@ use crate::model::Location;
 /// A model could not be flattened.
 #[derive(Debug, Error)]
 pub enum FlattenError {
+    /// A discrete variable, `pre()` or an event action used where it cannot be.
+    #[error("{loc}: {context}: {problem}")]
+    Discrete {
+        /// Where.
+        loc: Location,
+        /// The name involved.
+        name: String,
+        /// What was being read.
+        context: String,
+        /// What is wrong, and what to do instead.
+        problem: String,
+    },
     /// A component or connector type that is not defined.
     #[error("{loc}: unknown {kind} type `{name}`{}", hint(.suggestion))]
     UnknownType {

@@ -75,6 +75,7 @@ impl<'a> Expander<'a> {
             let b = self.expand_inner(&base.value, &base.loc, stack)?;
             merged.parameters.extend(b.parameters.iter().cloned());
             merged.variables.extend(b.variables.iter().cloned());
+            merged.discrete.extend(b.discrete.iter().cloned());
             merged.connectors.extend(b.connectors.iter().cloned());
             merged.components.extend(b.components.iter().cloned());
             merged.equations.extend(b.equations.iter().cloned());
@@ -84,6 +85,7 @@ impl<'a> Expander<'a> {
         stack.pop();
         merged.parameters.extend(def.parameters.iter().cloned());
         merged.variables.extend(def.variables.iter().cloned());
+        merged.discrete.extend(def.discrete.iter().cloned());
         merged.connectors.extend(def.connectors.iter().cloned());
         merged.components.extend(def.components.iter().cloned());
         merged.equations.extend(def.equations.iter().cloned());
@@ -104,10 +106,14 @@ fn check_unique(def: &ComponentDef) -> Result<(), FlattenError> {
         .iter()
         .map(|p| (p.name.as_str(), &p.loc))
         .chain(def.variables.iter().map(|v| (v.name.as_str(), &v.loc)))
+        .chain(def.discrete.iter().map(|v| (v.name.as_str(), &v.loc)))
         .chain(def.connectors.iter().map(|c| (c.name.as_str(), &c.loc)))
         .chain(def.components.iter().map(|c| (c.name.as_str(), &c.loc)));
     for (name, loc) in names {
-        if name == "time" || name == "pi" {
+        if matches!(
+            name,
+            "time" | "pi" | "pre" | "and" | "or" | "not" | "true" | "false"
+        ) {
             return Err(FlattenError::DuplicateName {
                 loc: loc.clone(),
                 name: name.to_string(),

@@ -9,7 +9,8 @@ use super::error::{suggest, FlattenError};
 use super::expand::Expander;
 use super::VarRole;
 use crate::model::{
-    ComponentDef, Connection, ConnectorDef, EventDef, Library, Location, Modification, Text, Value,
+    ComponentDef, Connection, ConnectorDef, DiscreteKind, EventDef, Library, Location,
+    Modification, Text, Value,
 };
 use crate::units::{parse_unit, Dimension};
 
@@ -56,6 +57,15 @@ pub struct Declared {
     pub loc: Location,
 }
 
+/// A declared discrete variable: its declaration (the start value as `value`) and its kind.
+#[derive(Clone, Debug)]
+pub struct DeclaredDiscrete {
+    /// Flat name, unit, dimension, start value, description, location.
+    pub decl: Declared,
+    /// Boolean, Integer or Real.
+    pub kind: DiscreteKind,
+}
+
 /// A connector instance.
 #[derive(Clone, Debug)]
 pub struct ConnectorInstance {
@@ -76,6 +86,8 @@ pub enum Entity {
     Var(u32),
     /// Parameter index.
     Param(u32),
+    /// Discrete variable index.
+    Disc(u32),
     /// A connector (not usable in expressions).
     Connector,
     /// A sub-component instance (not usable in expressions).
@@ -91,6 +103,8 @@ pub struct Declarations {
     pub params: Vec<Declared>,
     /// Variables.
     pub vars: Vec<Declared>,
+    /// Discrete variables.
+    pub discrete: Vec<DeclaredDiscrete>,
     /// Flat name → entity.
     pub names: HashMap<String, Entity>,
     /// Connector instances by flat path.
@@ -244,6 +258,24 @@ impl Builder<'_> {
                 &v.loc,
             )?;
             self.push_var(d);
+        }
+        for v in &def.discrete {
+            let start = find(&start_mods, &v.name).or_else(|| own(&v.start));
+            let decl = declared(
+                scope,
+                &v.name,
+                &v.unit,
+                start,
+                None,
+                &v.description,
+                VarRole::Internal,
+                &v.loc,
+            )?;
+            let j = self.out.discrete.len() as u32;
+            self.out.names.insert(decl.name.clone(), Entity::Disc(j));
+            self.out
+                .discrete
+                .push(DeclaredDiscrete { decl, kind: v.kind });
         }
         for c in &def.connectors {
             let Some(cdef) = self.expander.library().connectors.get(&c.type_name.value) else {
@@ -417,6 +449,7 @@ fn check_modifications(
                 "parameter" => def.parameters.iter().any(|p| p.name == m.name),
                 _ => {
                     def.variables.iter().any(|v| v.name == m.name)
+                        || def.discrete.iter().any(|v| v.name == m.name)
                         || def.connectors.iter().any(|c| {
                             library
                                 .connectors

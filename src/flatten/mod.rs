@@ -4,16 +4,18 @@
 //!
 //! Stages, in order: expand `extends` ([`expand`]) → declare every instance's parameters,
 //! variables and connectors ([`instantiate`]) → read values, equations and events in the scope of
-//! the instance that wrote them ([`resolve`]) → connection equations ([`connect`]).
+//! the instance that wrote them ([`resolve`]; events, their conditions and actions in `events`)
+//! → connection equations ([`connect`]).
 
 pub mod connect;
 pub mod error;
+mod events;
 pub mod expand;
 pub mod instantiate;
 pub mod resolve;
 
-use crate::expr::{CmpOp, ExprArena, ExprId};
-use crate::model::{Library, Location};
+use crate::expr::{ExprArena, ExprId};
+use crate::model::{DiscreteKind, Library, Location};
 use crate::units::Dimension;
 
 pub use error::FlattenError;
@@ -124,19 +126,49 @@ impl FlatEquation {
     }
 }
 
-/// An event of the flat model.
+/// A discrete variable of the flat model: `Symbol::Disc(j)` is `discrete[j]`.
+#[derive(Clone, Debug)]
+pub struct FlatDiscrete {
+    /// Dotted name.
+    pub name: String,
+    /// Boolean, Integer or Real.
+    pub kind: DiscreteKind,
+    /// Unit as declared (`"1"` for Booleans and Integers).
+    pub unit: String,
+    /// Its dimension.
+    pub dim: Dimension,
+    /// Start value as an expression of parameters (0, i.e. `false`, when none is given).
+    pub start: ExprId,
+    /// Description.
+    pub description: String,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// What a `pre()` slot holds: `Symbol::Disc(discrete.len() + k)` is the value of `pre[k]`
+/// before the current event (between events, a discrete variable's equals the variable).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PreOf {
+    /// `pre(d)` of discrete variable `d` (its index in `FlatModel::discrete`).
+    Discrete(u32),
+    /// `pre(x)` of flat variable `x` (events only).
+    Var(u32),
+}
+
+/// An event (a `when` clause) of the flat model.
 #[derive(Clone, Debug)]
 pub struct FlatEvent {
     /// Name for reports (the given name, or the instance and the condition).
     pub name: String,
-    /// The comparison that triggers it when it becomes true.
-    pub cmp: CmpOp,
-    /// Left side of the comparison.
-    pub lhs: ExprId,
-    /// Right side.
-    pub rhs: ExprId,
+    /// The condition's truth value (1 where it holds, 0 elsewhere; its comparisons are
+    /// event-guarded `if`s): the event fires when it switches from 0 to 1.
+    pub condition: ExprId,
+    /// The condition as written.
+    pub text: String,
     /// Variables re-initialised (flat variable index) with their new values.
     pub reinit: Vec<(u32, ExprId)>,
+    /// Discrete variables assigned (index in `FlatModel::discrete`) with their new values.
+    pub assign: Vec<(u32, ExprId)>,
     /// Whether the simulation stops.
     pub stop: bool,
     /// Where it is declared.
@@ -158,6 +190,10 @@ pub struct FlatModel {
     pub equations: Vec<FlatEquation>,
     /// Events.
     pub events: Vec<FlatEvent>,
+    /// Discrete variables (`Symbol::Disc(j)` is `discrete[j]`).
+    pub discrete: Vec<FlatDiscrete>,
+    /// `pre()` slots (`Symbol::Disc(discrete.len() + k)` is `pre[k]`).
+    pub pre: Vec<PreOf>,
 }
 
 impl FlatModel {

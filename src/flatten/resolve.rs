@@ -7,42 +7,105 @@ use std::collections::HashMap;
 use super::connect::connection_equations;
 use super::error::{suggest, FlattenError};
 use super::instantiate::{Declarations, Entity, PendingValue, Scope};
-use super::{EquationOrigin, FlatEquation, FlatEvent, FlatModel, FlatParam, FlatVar};
+use super::{EquationOrigin, FlatDiscrete, FlatEquation, FlatModel, FlatParam, FlatVar, PreOf};
 use crate::expr::diff::DiffError;
-use crate::expr::parse::{
-    parse_condition, parse_equation, parse_expr, ParseError, ParseErrorKind, Resolver, Span,
-};
+use crate::expr::parse::{parse_equation, parse_expr, ParseError, ParseErrorKind, Resolver, Span};
+use crate::expr::Resolve;
 use crate::expr::{display, ExprArena, ExprId, Symbol};
-use crate::model::{Location, Text, Value};
+use crate::model::{DiscreteKind, Location, Text, Value};
 use crate::units::{self, parse_quantity, Dim, Dimension, UnitError};
 
 /// What a piece of text may refer to.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Allowed {
+pub(super) enum Allowed {
     /// Parameters only (values and start values).
     Parameters,
-    /// Variables and parameters (equations, events).
+    /// Variables, discrete variables and parameters, `pre()` of discrete variables (equations).
     Everything,
+    /// Everything, and `pre()` of continuous variables too (event conditions and actions).
+    Events,
 }
 
 /// Name lookup for the parser, with the error that explains a failed lookup.
-struct Names<'a> {
-    decls: &'a Declarations,
+pub(super) struct Names<'a> {
+    pub(super) decls: &'a Declarations,
     leaves: HashMap<&'a str, (Entity, ExprId)>,
+    /// The `pre()` slots made so far: `Symbol::Disc(n_discrete + k)` is `pre[k]`.
+    pre: RefCell<Vec<PreOf>>,
 }
 
 impl<'a> Names<'a> {
-    fn new(decls: &'a Declarations, arena: &mut ExprArena) -> Self {
+    pub(super) fn new(decls: &'a Declarations, arena: &mut ExprArena) -> Self {
         let mut leaves = HashMap::new();
         for (name, &entity) in &decls.names {
             let leaf = match entity {
                 Entity::Var(i) => arena.var(i),
                 Entity::Param(k) => arena.param(k),
+                Entity::Disc(j) => arena.disc(j),
                 Entity::Connector | Entity::Instance => continue,
             };
             leaves.insert(name.as_str(), (entity, leaf));
         }
-        Self { decls, leaves }
+        Self {
+            decls,
+            leaves,
+            pre: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// The `pre()` slots, in `Symbol::Disc` order after the discrete variables.
+    pub(super) fn pre_slots(&self) -> Vec<PreOf> {
+        self.pre.borrow().clone()
+    }
+
+    /// The leaf of `pre(of)`, making its slot on first use.
+    fn pre_leaf(&self, of: PreOf, arena: &mut ExprArena) -> ExprId {
+        let mut pre = self.pre.borrow_mut();
+        let k = pre.iter().position(|&p| p == of).unwrap_or_else(|| {
+            pre.push(of);
+            pre.len() - 1
+        });
+        arena.disc((self.decls.discrete.len() + k) as u32)
+    }
+
+    /// The flat name of a symbol, for messages.
+    pub(super) fn symbol_name(&self, s: Symbol) -> String {
+        let d = self.decls;
+        match s {
+            Symbol::Time => "time".into(),
+            Symbol::Var(i) | Symbol::Der(i) => d.vars[i as usize].name.clone(),
+            Symbol::Param(k) => d.params[k as usize].name.clone(),
+            Symbol::Disc(j) => match d.discrete.get(j as usize) {
+                Some(v) => v.decl.name.clone(),
+                None => match self.pre.borrow().get(j as usize - d.discrete.len()) {
+                    Some(PreOf::Discrete(k)) => {
+                        format!("pre({})", d.discrete[*k as usize].decl.name)
+                    }
+                    Some(PreOf::Var(i)) => format!("pre({})", d.vars[*i as usize].name),
+                    None => format!("pre#{j}"),
+                },
+            },
+        }
+    }
+
+    /// The dimension of a symbol.
+    pub(super) fn dim_of(&self, s: Symbol) -> Dimension {
+        let d = self.decls;
+        match s {
+            Symbol::Time => Dimension::TIME,
+            Symbol::Var(i) => d.vars[i as usize].dim,
+            // Not asked by the checker (it derives der(v) from v), but defined for completeness.
+            Symbol::Der(i) => d.vars[i as usize].dim.div(Dimension::TIME),
+            Symbol::Param(k) => d.params[k as usize].dim,
+            Symbol::Disc(j) => match d.discrete.get(j as usize) {
+                Some(v) => v.decl.dim,
+                None => match self.pre.borrow().get(j as usize - d.discrete.len()) {
+                    Some(PreOf::Discrete(k)) => d.discrete[*k as usize].decl.dim,
+                    Some(PreOf::Var(i)) => d.vars[*i as usize].dim,
+                    None => Dimension::NONE,
+                },
+            },
+        }
     }
 
     /// Resolves `name` written in `scope`; on failure returns the error to report.
@@ -56,7 +119,7 @@ impl<'a> Names<'a> {
     ) -> Result<ExprId, FlattenError> {
         let full = format!("{}{}", scope.prefix, name);
         match self.leaves.get(full.as_str()) {
-            Some(&(Entity::Var(_), _)) if allowed == Allowed::Parameters => {
+            Some(&(Entity::Var(_) | Entity::Disc(_), _)) if allowed == Allowed::Parameters => {
                 Err(FlattenError::NotAParameter {
                     loc,
                     name: name.to_string(),
@@ -109,9 +172,101 @@ impl<'a> Names<'a> {
     }
 }
 
+/// The parser's resolver for one text: names looked up in `scope`, the first failure kept as
+/// the lookup's own error.
+struct InScope<'r, 'n> {
+    names: &'r Names<'n>,
+    scope: &'r Scope,
+    allowed: Allowed,
+    text: &'r Text,
+    context: &'r str,
+    failure: Option<FlattenError>,
+}
+
+impl InScope<'_, '_> {
+    fn fail(&mut self, e: FlattenError) -> String {
+        let msg = e.to_string();
+        self.failure.get_or_insert(e);
+        msg
+    }
+
+    fn entity(&mut self, name: &str, span: Span) -> Result<(Entity, ExprId), String> {
+        let loc = self.text.loc.shifted(span.start);
+        let leaf = self
+            .names
+            .lookup(self.scope, name, self.allowed, loc, self.context)
+            .map_err(|e| self.fail(e))?;
+        let full = format!("{}{}", self.scope.prefix, name);
+        let entity = self.names.decls.names.get(&full).copied();
+        Ok((entity.unwrap_or(Entity::Instance), leaf))
+    }
+
+    fn misuse(&mut self, span: Span, name: &str, problem: String) -> String {
+        let e = FlattenError::Discrete {
+            loc: self.text.loc.shifted(span.start),
+            name: name.to_string(),
+            context: self.context.to_string(),
+            problem,
+        };
+        self.fail(e)
+    }
+}
+
+impl Resolve for InScope<'_, '_> {
+    fn value(&mut self, name: &str, span: Span, _: &mut ExprArena) -> Result<ExprId, String> {
+        self.entity(name, span).map(|(_, leaf)| leaf)
+    }
+
+    fn pre(&mut self, name: &str, span: Span, arena: &mut ExprArena) -> Result<ExprId, String> {
+        let (entity, leaf) = self.entity(name, span)?;
+        match entity {
+            Entity::Disc(j) => Ok(self.names.pre_leaf(PreOf::Discrete(j), arena)),
+            Entity::Var(i) if self.allowed == Allowed::Events => {
+                Ok(self.names.pre_leaf(PreOf::Var(i), arena))
+            }
+            Entity::Var(_) => Err(self.misuse(
+                span,
+                name,
+                "pre() of a continuous variable is only allowed in events (between events it \
+                 equals the variable itself)"
+                    .into(),
+            )),
+            // A parameter does not change at events.
+            _ => Ok(leaf),
+        }
+    }
+
+    fn truth(
+        &mut self,
+        name: &str,
+        pre: bool,
+        span: Span,
+        arena: &mut ExprArena,
+    ) -> Result<ExprId, String> {
+        let (entity, leaf) = self.entity(name, span)?;
+        let discrete = &self.names.decls.discrete;
+        match entity {
+            Entity::Disc(j) if discrete[j as usize].kind == DiscreteKind::Boolean => Ok(if pre {
+                self.names.pre_leaf(PreOf::Discrete(j), arena)
+            } else {
+                leaf
+            }),
+            _ => Err(self.misuse(
+                span,
+                name,
+                format!(
+                    "`{name}` is not a Boolean discrete variable, so it cannot stand alone as a \
+                     condition; compare it (`{name} > 0`) or declare it in `discrete` with \
+                     type = \"Boolean\""
+                ),
+            )),
+        }
+    }
+}
+
 /// Parses text with `parse`, turning resolver failures into the lookup's own error and parser
 /// failures into a located syntax error.
-fn parse_in_scope<T>(
+pub(super) fn parse_in_scope<T>(
     names: &Names<'_>,
     arena: &mut ExprArena,
     scope: &Scope,
@@ -120,20 +275,18 @@ fn parse_in_scope<T>(
     context: &str,
     parse: impl FnOnce(&str, &mut ExprArena, &mut Resolver) -> Result<T, ParseError>,
 ) -> Result<T, FlattenError> {
-    let failure: RefCell<Option<FlattenError>> = RefCell::new(None);
-    let mut resolve = |name: &str, span: Span, _: &mut ExprArena| -> Result<ExprId, String> {
-        names
-            .lookup(scope, name, allowed, text.loc.shifted(span.start), context)
-            .map_err(|e| {
-                let msg = e.to_string();
-                failure.borrow_mut().get_or_insert(e);
-                msg
-            })
+    let mut resolve = InScope {
+        names,
+        scope,
+        allowed,
+        text,
+        context,
+        failure: None,
     };
     let result = parse(&text.text, arena, &mut resolve);
     result.map_err(|e| {
-        failure
-            .borrow_mut()
+        resolve
+            .failure
             .take()
             .unwrap_or_else(|| FlattenError::Syntax {
                 loc: text.loc.shifted(e.span.start),
@@ -165,10 +318,7 @@ fn syntax_message(names: &Names<'_>, kind: &ParseErrorKind) -> String {
 pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
     let mut arena = ExprArena::new();
     let names = Names::new(&decls, &mut arena);
-    let dims = SymbolDims {
-        vars: decls.vars.iter().map(|v| v.dim).collect(),
-        params: decls.params.iter().map(|p| p.dim).collect(),
-    };
+    let dims = SymbolDims { names: &names };
 
     let mut params = Vec::with_capacity(decls.params.len());
     for p in &decls.params {
@@ -224,7 +374,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             &context,
             |t, a, r| parse_equation(t, a, r),
         )?;
-        dims.check(&arena, lhs, rhs, &text.loc, &context, &decls)?;
+        dims.check(&arena, lhs, rhs, &text.loc, &context)?;
         equations.push(FlatEquation {
             lhs,
             rhs,
@@ -237,64 +387,29 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
     }
     equations.extend(connection_equations(&decls, &mut arena)?);
 
-    let mut events = Vec::new();
-    for (scope, e) in &decls.events {
-        let context = format!(
-            "event condition `{}` of {}",
-            e.condition.text, scope.describe
-        );
-        let (cmp, lhs, rhs) = parse_in_scope(
-            &names,
-            &mut arena,
-            scope,
-            &e.condition,
-            Allowed::Everything,
-            &context,
-            |t, a, r| parse_condition(t, a, r),
-        )?;
-        dims.check(&arena, lhs, rhs, &e.condition.loc, &context, &decls)?;
-        let mut reinit = Vec::new();
-        for (target, value) in &e.reinit {
-            let full = format!("{}{}", scope.prefix, target.value);
-            let Some(&Entity::Var(i)) = decls.names.get(&full) else {
-                return Err(FlattenError::BadReinit {
-                    loc: target.loc.clone(),
-                    name: target.value.clone(),
-                    instance: scope.describe.clone(),
-                });
+    let discrete = decls
+        .discrete
+        .iter()
+        .map(|d| {
+            let v = &d.decl;
+            let context = format!("the start value of `{}`", v.name);
+            let start = match &v.value {
+                Some(pending) => read_value(&names, &mut arena, &dims, pending, v.dim, &context)?,
+                None => arena.constant(0.0),
             };
-            let context = format!("reinit of `{}` in {}", target.value, scope.describe);
-            let expr = parse_in_scope(
-                &names,
-                &mut arena,
-                scope,
-                value,
-                Allowed::Everything,
-                &context,
-                |t, a, r| parse_expr(t, a, r),
-            )?;
-            let target_leaf = arena.var(i);
-            dims.check(&arena, target_leaf, expr, &value.loc, &context, &decls)?;
-            reinit.push((i, expr));
-        }
-        let name = e.name.clone().unwrap_or_else(|| {
-            let inst = scope.prefix.trim_end_matches('.');
-            if inst.is_empty() {
-                e.condition.text.clone()
-            } else {
-                format!("{inst}: {}", e.condition.text)
-            }
-        });
-        events.push(FlatEvent {
-            name,
-            cmp,
-            lhs,
-            rhs,
-            reinit,
-            stop: e.stop,
-            loc: e.loc.clone(),
-        });
-    }
+            Ok(FlatDiscrete {
+                name: v.name.clone(),
+                kind: d.kind,
+                unit: v.unit.clone(),
+                dim: v.dim,
+                start,
+                description: v.description.clone(),
+                loc: v.loc.clone(),
+            })
+        })
+        .collect::<Result<Vec<_>, FlattenError>>()?;
+    let events = super::events::resolve_events(&names, &mut arena, &dims)?;
+    let pre = names.pre_slots();
 
     Ok(FlatModel {
         name: decls.root.clone(),
@@ -303,52 +418,39 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
         params,
         equations,
         events,
+        discrete,
+        pre,
     })
 }
 
-/// Dimensions of the flat symbols, for checking.
-struct SymbolDims {
-    vars: Vec<Dimension>,
-    params: Vec<Dimension>,
+/// Dimension checks of the flat symbols' expressions.
+pub(super) struct SymbolDims<'n, 'd> {
+    pub(super) names: &'n Names<'d>,
 }
 
-impl SymbolDims {
+impl SymbolDims<'_, '_> {
     fn of(&self, s: Symbol) -> Dimension {
-        match s {
-            Symbol::Time => Dimension::TIME,
-            Symbol::Var(i) => self.vars[i as usize],
-            // Not asked by the checker (it derives der(v) from v), but defined for completeness.
-            Symbol::Der(i) => self.vars[i as usize].div(Dimension::TIME),
-            Symbol::Param(k) => self.params[k as usize],
-        }
+        self.names.dim_of(s)
     }
 
-    fn check(
+    /// Checks that `lhs` and `rhs` have the same dimension (an equation, a condition's sides, an
+    /// action and its target).
+    pub(super) fn check(
         &self,
         arena: &ExprArena,
         lhs: ExprId,
         rhs: ExprId,
         loc: &Location,
         context: &str,
-        decls: &Declarations,
     ) -> Result<(), FlattenError> {
         units::check_equation(arena, lhs, rhs, &|s| self.of(s)).map_err(|e| {
             FlattenError::Dimension {
                 detail: e.to_string(),
                 loc: loc.clone(),
                 context: context.to_string(),
-                term: display::to_text(arena, e.node, &|s| symbol_name(decls, s)),
+                term: display::to_text(arena, e.node, &|s| self.names.symbol_name(s)),
             }
         })
-    }
-}
-
-/// The flat name of a symbol, for messages.
-pub(crate) fn symbol_name(decls: &Declarations, s: Symbol) -> String {
-    match s {
-        Symbol::Time => "time".into(),
-        Symbol::Var(i) | Symbol::Der(i) => decls.vars[i as usize].name.clone(),
-        Symbol::Param(k) => decls.params[k as usize].name.clone(),
     }
 }
 

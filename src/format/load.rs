@@ -9,11 +9,13 @@ use toml::Spanned;
 
 use super::error::FormatError;
 use super::schema::{
-    ComponentSchema, ConnectorSchema, FileSchema, ModValue, Named, SimulationSchema, VariableSchema,
+    ComponentSchema, ConnectorSchema, DiscreteSchema, FileSchema, ModValue, Named,
+    SimulationSchema, VariableSchema,
 };
 use crate::model::{
-    ComponentDef, Connection, ConnectorDef, ConnectorUse, EventDef, Library, Located, Location,
-    Modification, ParamDecl, SourceFile, SubComponent, Text, Value, VarDecl,
+    ComponentDef, Connection, ConnectorDef, ConnectorUse, DiscreteDecl, DiscreteKind, EventDef,
+    Library, Located, Location, Modification, ParamDecl, SourceFile, SubComponent, Text, Value,
+    VarDecl,
 };
 
 /// Simulation settings written in a model file; each value keeps its location so that a bad
@@ -302,6 +304,100 @@ fn variable(
     })
 }
 
+/// A value written as a TOML literal or a string, as model text: a Boolean or a number becomes
+/// its text, located where it is written.
+fn literal_text(source: &Arc<SourceFile>, v: &Spanned<toml::Value>) -> Result<Text, FormatError> {
+    let loc = Location::in_file(source, v.span().start);
+    let text = match v.get_ref() {
+        toml::Value::String(s) => {
+            return Ok(Text {
+                text: s.clone(),
+                loc: string_contents_loc(source, v.span()),
+            })
+        }
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => format!("{f:e}"),
+        other => {
+            return Err(FormatError::Invalid {
+                loc,
+                message: format!(
+                    "expected a string, a number or true/false, found {}",
+                    other.type_str()
+                ),
+            })
+        }
+    };
+    Ok(Text { text, loc })
+}
+
+/// The `discrete.NAME` declarations of a component, in the order written.
+fn discrete_vars(
+    source: &Arc<SourceFile>,
+    map: &Named<DiscreteSchema>,
+) -> Result<Vec<DiscreteDecl>, FormatError> {
+    let mut out = Vec::with_capacity(map.len());
+    for (name, s) in sorted_by_position(map) {
+        let kind_loc = Location::in_file(source, s.kind.span().start);
+        let kind = DiscreteKind::parse(s.kind.get_ref()).ok_or_else(|| FormatError::Invalid {
+            loc: kind_loc.clone(),
+            message: format!(
+                "unknown discrete type `{}` of `{}`: expected `Boolean`, `Integer` or `Real`",
+                s.kind.get_ref(),
+                name.get_ref()
+            ),
+        })?;
+        let unit = match (&s.unit, kind) {
+            (None, _) => "1".to_string(),
+            (Some(u), DiscreteKind::Real) => u.get_ref().clone(),
+            (Some(u), _) if u.get_ref() == "1" => "1".to_string(),
+            (Some(u), _) => {
+                return Err(FormatError::Invalid {
+                    loc: Location::in_file(source, u.span().start),
+                    message: format!(
+                        "`{}` is {}: only a Real discrete variable has a unit",
+                        name.get_ref(),
+                        kind.name()
+                    ),
+                })
+            }
+        };
+        let start = match &s.start {
+            None => None,
+            Some(v) => Some(match (v.get_ref(), kind) {
+                (toml::Value::Boolean(b), DiscreteKind::Boolean) => {
+                    Value::Number(f64::from(u8::from(*b)))
+                }
+                (toml::Value::Boolean(_), _) | (_, DiscreteKind::Boolean) => {
+                    return Err(FormatError::Invalid {
+                        loc: Location::in_file(source, v.span().start),
+                        message: format!(
+                            "the start value of `{}` ({}) must be {}",
+                            name.get_ref(),
+                            kind.name(),
+                            if kind == DiscreteKind::Boolean {
+                                "true or false"
+                            } else {
+                                "a number or a string"
+                            }
+                        ),
+                    })
+                }
+                _ => value(source, v)?,
+            }),
+        };
+        out.push(DiscreteDecl {
+            name: name.get_ref().clone(),
+            kind,
+            unit,
+            start,
+            description: s.description.clone(),
+            loc: Location::in_file(source, name.span().start),
+        });
+    }
+    Ok(out)
+}
+
 fn variables(
     source: &Arc<SourceFile>,
     map: &Named<VariableSchema>,
@@ -443,24 +539,29 @@ fn component_def(
         .iter()
         .map(|e| {
             let es = e.get_ref();
-            EventDef {
+            Ok(EventDef {
                 name: es.name.clone(),
                 condition: text(source, &es.when),
                 reinit: sorted_by_position(&es.reinit)
                     .into_iter()
                     .map(|(k, v)| (located(source, k), text(source, v)))
                     .collect(),
+                assign: sorted_by_position(&es.assign)
+                    .into_iter()
+                    .map(|(k, v)| Ok((located(source, k), literal_text(source, v)?)))
+                    .collect::<Result<_, FormatError>>()?,
                 stop: es.stop,
                 loc: Location::in_file(source, e.span().start),
-            }
+            })
         })
-        .collect();
+        .collect::<Result<_, FormatError>>()?;
     Ok(ComponentDef {
         name: name.get_ref().clone(),
         description: s.description.clone(),
         extends: s.extends.iter().map(|e| located(source, e)).collect(),
         parameters,
         variables: variables(source, &s.variables)?,
+        discrete: discrete_vars(source, &s.discrete)?,
         connectors,
         components,
         equations: s.equations.iter().map(|e| text(source, e)).collect(),

@@ -91,6 +91,23 @@ pub struct VariableSchema {
     pub description: String,
 }
 
+/// A discrete variable declaration (`discrete.NAME`): a Boolean, Integer or Real that only
+/// events change.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscreteSchema {
+    /// `Boolean`, `Integer` or `Real`.
+    #[serde(rename = "type")]
+    pub kind: Spanned<String>,
+    /// Unit text (Real only; default `"1"`).
+    pub unit: Option<Spanned<String>>,
+    /// Start value: `true`/`false` for a Boolean, a number or an expression of parameters.
+    pub start: Option<Spanned<toml::Value>>,
+    /// What it means.
+    #[serde(default)]
+    pub description: String,
+}
+
 /// A parameter declaration.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -125,6 +142,9 @@ pub struct ComponentSchema {
     /// Variables.
     #[serde(default)]
     pub variables: Named<VariableSchema>,
+    /// Discrete variables (changed only by events).
+    #[serde(default)]
+    pub discrete: Named<DiscreteSchema>,
     /// Connectors: name → connector type.
     #[serde(default)]
     pub connectors: BTreeMap<Spanned<String>, Spanned<String>>,
@@ -215,11 +235,14 @@ impl<'de> Deserialize<'de> for ModValue {
 pub struct EventSchema {
     /// Name used in reports.
     pub name: Option<String>,
-    /// A comparison; the event fires when it becomes true.
+    /// A condition; the event fires when it becomes true.
     pub when: Spanned<String>,
     /// Variables to re-initialise: name → expression (of pre-event values).
     #[serde(default)]
     pub reinit: BTreeMap<Spanned<String>, Spanned<String>>,
+    /// Discrete variables to assign: name → expression, condition (Booleans) or literal.
+    #[serde(default)]
+    pub assign: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     /// Whether the simulation stops at the event.
     #[serde(default)]
     pub stop: bool,

@@ -56,6 +56,56 @@ pub struct ParamDecl {
     pub loc: Location,
 }
 
+/// What values a discrete variable takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DiscreteKind {
+    /// `true` or `false` (stored as 1 and 0); usable as a condition on its own.
+    Boolean,
+    /// Whole numbers (an assigned value is rounded to the nearest one).
+    Integer,
+    /// Any number, with a unit.
+    Real,
+}
+
+impl DiscreteKind {
+    /// Reads `Boolean`, `Integer` or `Real`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "Boolean" => Some(Self::Boolean),
+            "Integer" => Some(Self::Integer),
+            "Real" => Some(Self::Real),
+            _ => None,
+        }
+    }
+
+    /// The name as written in model files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Boolean => "Boolean",
+            Self::Integer => "Integer",
+            Self::Real => "Real",
+        }
+    }
+}
+
+/// A discrete variable: not an unknown of the equations, constant between events, changed only
+/// by the assignments of events (a mode, a latch, a counter).
+#[derive(Clone, Debug)]
+pub struct DiscreteDecl {
+    /// Name within the component.
+    pub name: String,
+    /// What values it takes.
+    pub kind: DiscreteKind,
+    /// Unit (`"1"` for Booleans and Integers).
+    pub unit: String,
+    /// Start value (a number, or an expression of parameters); `false`/0 without one.
+    pub start: Option<Value>,
+    /// What it means.
+    pub description: String,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
 /// A variable declaration (an unknown of the model).
 #[derive(Clone, Debug)]
 pub struct VarDecl {
@@ -137,17 +187,20 @@ pub struct Connection {
     pub loc: Location,
 }
 
-/// A discrete event: when `condition` becomes true, `reinit` assigns new values to states
-/// (right-hand sides are evaluated with the values just before the event), then the simulation
-/// stops if `stop` is set.
+/// A discrete event (a `when` clause): when `condition` becomes true, `reinit` assigns new values
+/// to states and `assign` to discrete variables (right-hand sides are evaluated with the values
+/// just before the event), then the simulation stops if `stop` is set.
 #[derive(Clone, Debug)]
 pub struct EventDef {
     /// Optional name used in reports.
     pub name: Option<String>,
-    /// A comparison such as `h < 0`; the event fires when it switches from false to true.
+    /// A condition such as `h < 0` or `locked and tau < 0`; the event fires when it switches
+    /// from false to true.
     pub condition: Text,
     /// Variables to re-initialise and their new values.
     pub reinit: Vec<(Located<String>, Text)>,
+    /// Discrete variables to assign and their new values.
+    pub assign: Vec<(Located<String>, Text)>,
     /// Whether the simulation ends at this event.
     pub stop: bool,
     /// Where it is declared.
@@ -168,6 +221,8 @@ pub struct ComponentDef {
     pub parameters: Vec<ParamDecl>,
     /// Variables.
     pub variables: Vec<VarDecl>,
+    /// Discrete variables.
+    pub discrete: Vec<DiscreteDecl>,
     /// Connectors.
     pub connectors: Vec<ConnectorUse>,
     /// Sub-components.
@@ -191,6 +246,7 @@ impl ComponentDef {
             extends: Vec::new(),
             parameters: Vec::new(),
             variables: Vec::new(),
+            discrete: Vec::new(),
             connectors: Vec::new(),
             components: Vec::new(),
             equations: Vec::new(),

@@ -5,7 +5,7 @@ pub mod defs;
 pub mod source;
 
 pub use defs::{
-    ComponentDef, Connection, ConnectorDef, ConnectorUse, EventDef, Library, Modification,
-    ParamDecl, SubComponent, Text, Value, VarDecl,
+    ComponentDef, Connection, ConnectorDef, ConnectorUse, DiscreteDecl, DiscreteKind, EventDef,
+    Library, Modification, ParamDecl, SubComponent, Text, Value, VarDecl,
 };
 pub use source::{Located, Location, SourceFile};

@@ -69,8 +69,13 @@ index_type!(
     ParamId
 );
 index_type!(
-    /// An event: position among the user root functions.
+    /// An event (a `when` clause): position in the model's list of events.
     EventId
+);
+index_type!(
+    /// A discrete variable: position in `FlatModel::discrete` (its value is the parameter
+    /// after the model's parameters at that position).
+    DiscreteId
 );
 
 impl FlatVarId {
@@ -118,7 +123,7 @@ impl Unknown {
         match s {
             Symbol::Var(v) => Some(Self::Var(FlatVarId(v))),
             Symbol::Der(v) => Some(Self::Der(FlatVarId(v))),
-            Symbol::Time | Symbol::Param(_) => None,
+            Symbol::Time | Symbol::Param(_) | Symbol::Disc(_) => None,
         }
     }
 

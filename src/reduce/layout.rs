@@ -11,11 +11,13 @@ use std::collections::HashMap;
 use super::alias::{alias_substitute, Aliased, Aliases};
 use super::causalize::Causal;
 use super::error::ReduceError;
-use super::ids::{EventId, FlatVarId, Names, ParamInfo, ParamTable, SlotId, Table, TypedIndex};
+use super::ids::{
+    DiscreteId, EventId, FlatVarId, Names, ParamInfo, ParamTable, SlotId, Table, TypedIndex,
+};
 use super::report::{StructureReport, Verdict, Warning};
-use super::system::{ReducedEvent, ReducedSystem, SlotExpr};
+use super::system::{PreSource, ReducedDiscrete, ReducedEvent, ReducedSystem, SlotExpr};
 use crate::expr::{ExprArena, ExprId, Symbol};
-use crate::flatten::FlatVar;
+use crate::flatten::{FlatVar, PreOf};
 
 /// Which flat variable each slot holds.
 struct Layout {
@@ -63,11 +65,16 @@ struct Relabel {
 }
 
 impl Relabel {
-    fn new(arena: &mut ExprArena, layout: &Layout) -> Self {
-        let mut table = HashMap::with_capacity(2 * layout.order.len());
+    /// `n_params` parameters come first on the layout, then the `n_discrete` discrete values
+    /// (discrete variables and `pre()` slots): `Disc(j)` becomes `Param(n_params + j)`.
+    fn new(arena: &mut ExprArena, layout: &Layout, n_params: usize, n_discrete: usize) -> Self {
+        let mut table = HashMap::with_capacity(2 * layout.order.len() + n_discrete);
         for (slot, v) in layout.slots() {
             table.insert(v.var(), arena.symbol(slot.var()));
             table.insert(v.der(), arena.symbol(slot.der()));
+        }
+        for j in 0..n_discrete {
+            table.insert(Symbol::Disc(j as u32), arena.param((n_params + j) as u32));
         }
         Self {
             table,
@@ -102,8 +109,9 @@ impl Relabel {
 /// Lays out the causalized system and assembles the [`ReducedSystem`].
 pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, ReduceError> {
     let layout = Layout::new(a.states().collect(), &c.kept_algebraic);
+    let (n_params, n_discrete) = (a.flat.params.len(), a.flat.discrete.len());
     let arena = &mut a.flat.arena;
-    let mut relabel = Relabel::new(arena, &layout);
+    let mut relabel = Relabel::new(arena, &layout, n_params, n_discrete + a.flat.pre.len());
 
     // Residuals: der(x) = f for each solved derivative, then the kept equations.
     let mut residuals = Vec::with_capacity(layout.order.len());
@@ -144,6 +152,10 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         } else {
             base
         }));
+    }
+    // Discrete variables are recorded after the flat variables.
+    for j in 0..n_discrete {
+        var_values.push(SlotExpr::new(arena.param((n_params + j) as u32)));
     }
 
     let starts: Vec<SlotExpr> = layout
@@ -205,11 +217,35 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         residuals,
         ode_rhs: ode.then_some(rhs),
         starts,
-        vars: Names::new(flat.vars.iter().map(|v| v.name.clone()).collect()),
+        vars: Names::new(
+            flat.vars
+                .iter()
+                .map(|v| v.name.clone())
+                .chain(flat.discrete.iter().map(|d| d.name.clone()))
+                .collect(),
+        ),
         var_values,
         params,
         param_values: flat.params.iter().map(|p| SlotExpr::new(p.value)).collect(),
         events,
+        discrete: flat
+            .discrete
+            .iter()
+            .map(|d| ReducedDiscrete {
+                name: d.name.clone(),
+                kind: d.kind,
+                start: SlotExpr::new(d.start),
+                loc: d.loc.clone(),
+            })
+            .collect(),
+        pre: flat
+            .pre
+            .iter()
+            .map(|p| match *p {
+                PreOf::Discrete(j) => PreSource::Discrete(DiscreteId::from_index(j as usize)),
+                PreOf::Var(i) => PreSource::Var(FlatVarId::from_raw(i)),
+            })
+            .collect(),
         report,
         arena: flat.arena,
     })
@@ -226,8 +262,7 @@ fn events(
     let arena = &mut a.flat.arena;
     let mut out = Vec::with_capacity(a.flat.events.len());
     for ev in &a.flat.events {
-        let lhs = relabel.event_side(arena, &a.aliases, &c.solution, ev.lhs);
-        let rhs = relabel.event_side(arena, &a.aliases, &c.solution, ev.rhs);
+        let condition = relabel.event_side(arena, &a.aliases, &c.solution, ev.condition);
         let mut reinit = Vec::with_capacity(ev.reinit.len());
         for &(target, value) in &ev.reinit {
             let target = FlatVarId::from_raw(target);
@@ -246,12 +281,21 @@ fn events(
             }
             reinit.push((slot, val));
         }
+        let assign = ev
+            .assign
+            .iter()
+            .map(|&(j, value)| {
+                let val = relabel.event_side(arena, &a.aliases, &c.solution, value);
+                (DiscreteId::from_index(j as usize), val)
+            })
+            .collect();
         let event = ReducedEvent {
-            cmp: ev.cmp,
-            lhs,
-            rhs,
+            condition,
+            text: ev.text.clone(),
             reinit,
+            assign,
             stop: ev.stop,
+            loc: ev.loc.clone(),
         };
         out.push((ev.name.clone(), event));
     }

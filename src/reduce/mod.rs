@@ -38,9 +38,11 @@ mod system;
 use crate::flatten::FlatModel;
 
 pub use error::{NamedEq, NamedVar, ReduceError};
-pub use ids::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
+pub use ids::{
+    DiscreteId, EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table,
+};
 pub use report::{BlockReport, StructureReport, Verdict, Warning};
-pub use system::{ReducedEvent, ReducedSystem, SlotExpr, SystemTables};
+pub use system::{PreSource, ReducedDiscrete, ReducedEvent, ReducedSystem, SlotExpr, SystemTables};
 
 /// Options of the simplification.
 #[derive(Clone, Copy, Debug)]

@@ -1,13 +1,15 @@
 //! The result of the reduction: the system on the integrator's layout, as the evaluator and the
 //! simulator consume it.
 
-use crate::expr::{CmpOp, ExprArena, ExprId};
+use crate::expr::{ExprArena, ExprId};
+use crate::model::{DiscreteKind, Location};
 
-use super::ids::{EventId, FlatVarId, Names, ParamTable, SlotId, Table};
+use super::ids::{DiscreteId, EventId, FlatVarId, Names, ParamTable, SlotId, Table};
 use super::report::StructureReport;
 
 /// An expression on the integrator's layout: its `Var(i)` is `y[i]` of [`SlotId`] `i`,
-/// `Der(i)` is `y'[i]`, `Param(k)` is `p[k]`, `Time` is `t`. Parameter values and start values,
+/// `Der(i)` is `y'[i]`, `Param(k)` is `p[k]`, `Time` is `t`; discrete values follow the
+/// parameters (`Param(n_params + j)`, see [`ReducedSystem::discrete`]), so no `Disc` remains. Parameter values and start values,
 /// which use parameters only, are slot expressions too.
 ///
 /// Only the layout stage of the reduction makes them (by relabelling the flat-indexed
@@ -28,19 +30,45 @@ impl SlotExpr {
     }
 }
 
-/// An event on the integrator's layout.
+/// An event (a `when` clause) on the integrator's layout.
 #[derive(Clone, Debug)]
 pub struct ReducedEvent {
-    /// The comparison that fires the event when it becomes true.
-    pub cmp: CmpOp,
-    /// Left side.
-    pub lhs: SlotExpr,
-    /// Right side.
-    pub rhs: SlotExpr,
+    /// The condition's truth value, 1 where it holds and 0 elsewhere (its comparisons are
+    /// event-guarded `if`s): the event fires when it switches from 0 to 1.
+    pub condition: SlotExpr,
+    /// The condition as written.
+    pub text: String,
     /// `(slot, new value)`; values use the pre-event state.
     pub reinit: Vec<(SlotId, SlotExpr)>,
+    /// `(discrete variable, new value)`; values use the pre-event state.
+    pub assign: Vec<(DiscreteId, SlotExpr)>,
     /// Whether the simulation stops here.
     pub stop: bool,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// A discrete variable: on the layout, its value is parameter `n_params + index`.
+#[derive(Clone, Debug)]
+pub struct ReducedDiscrete {
+    /// Flat name.
+    pub name: String,
+    /// Boolean, Integer or Real.
+    pub kind: DiscreteKind,
+    /// Start value, an expression of parameters.
+    pub start: SlotExpr,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// What a `pre()` value holds; on the layout it is parameter `n_params + n_discrete + k` for
+/// the `k`-th.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PreSource {
+    /// `pre(d)` of a discrete variable.
+    Discrete(DiscreteId),
+    /// `pre(x)` of a recorded variable (its value before the event; events only).
+    Var(FlatVarId),
 }
 
 /// The system handed to the evaluator: residuals `F(t, y, y', p)` over the layout
@@ -60,6 +88,8 @@ pub struct ReducedSystem {
     pub(super) params: ParamTable,
     pub(super) param_values: Vec<SlotExpr>,
     pub(super) events: Table<EventId, ReducedEvent>,
+    pub(super) discrete: Vec<ReducedDiscrete>,
+    pub(super) pre: Vec<PreSource>,
     pub(super) report: StructureReport,
 }
 
@@ -123,7 +153,8 @@ impl ReducedSystem {
         &self.starts
     }
 
-    /// Names of every flat variable, in declaration order.
+    /// Names of the recorded variables: every flat variable in declaration order, then every
+    /// discrete variable.
     pub fn vars(&self) -> &Names<FlatVarId> {
         &self.vars
     }
@@ -154,11 +185,15 @@ impl ReducedSystem {
         &self.report
     }
 
-    /// The crossing function `lhs - rhs` of event `id`, added to the arena.
-    pub fn crossing(&mut self, id: EventId) -> SlotExpr {
-        let ev = &self.events[id];
-        let (lhs, rhs) = (ev.lhs.id(), ev.rhs.id());
-        SlotExpr(self.arena.sub(lhs, rhs))
+    /// The discrete variables; on the layout, discrete variable `j` is parameter
+    /// `params().len() + j`. They are recorded after the flat variables ([`vars`](Self::vars)).
+    pub fn discrete(&self) -> &[ReducedDiscrete] {
+        &self.discrete
+    }
+
+    /// The `pre()` values: the `k`-th is parameter `params().len() + discrete().len() + k`.
+    pub fn pre(&self) -> &[PreSource] {
+        &self.pre
     }
 
     /// The tables that outlive compilation.

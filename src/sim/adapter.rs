@@ -13,6 +13,7 @@ use fairway_solver::{
 };
 
 use crate::eval::{Compiled, Explicit, Implicit, Point, Workspace};
+use crate::expr::{CmpOp, ExprId};
 
 /// Parameters, held event modes and scratch: what a callback needs beside the state.
 pub struct Inputs {
@@ -214,6 +215,50 @@ pub trait Integrator {
     fn conditions(&mut self, yp: &[f64], out: &mut [bool]);
     /// Evaluates every root function (user events, then crossings) at the current point.
     fn roots(&mut self, yp: &[f64], out: &mut [f64]);
+    /// Evaluates the event values (`when` conditions, actions) at the current point.
+    fn event_values(&mut self, yp: &[f64], out: &mut [f64]);
+    /// Watches each root function in a direction (`-1`, `+1`, or `0` for both).
+    fn set_root_directions(&mut self, dirs: &[i32]) -> Result<(), SolverError>;
+    /// Masks the crossing root of continuous condition `c` (see `Compiled::mask_crossing`).
+    fn mask_crossing(&mut self, c: usize, masked: bool);
+    /// What the integrated evaluator's event conditions are.
+    fn condition_table(&mut self) -> ConditionTable;
+}
+
+/// The event conditions of the evaluator an integrator drives (its numbering: continuous ones
+/// first, each with the crossing root `n_user_roots + c`).
+#[derive(Clone, Debug)]
+pub struct ConditionTable {
+    /// The comparison of each condition.
+    pub ops: Vec<CmpOp>,
+    /// How many are continuous.
+    pub n_continuous: usize,
+    /// Number of user root functions before the crossings.
+    pub n_user_roots: usize,
+    /// Whether the model (residual, Jacobian, outputs) reads each condition's mode.
+    pub read_by_model: Vec<bool>,
+    /// Each condition as `(cmp, lhs, rhs)` in the compiled model's arena.
+    pub conditions: Vec<(CmpOp, ExprId, ExprId)>,
+    /// The conditions each event value reads.
+    pub event_value_modes: Vec<Vec<usize>>,
+}
+
+impl ConditionTable {
+    fn of<K>(m: &Compiled<K>) -> Self {
+        Self {
+            ops: m.condition_ops().to_vec(),
+            n_continuous: m.n_crossing_roots(),
+            n_user_roots: m.n_user_roots(),
+            read_by_model: (0..m.n_crossings()).map(|k| m.read_by_model(k)).collect(),
+            conditions: (0..m.n_crossings()).map(|k| m.condition(k)).collect(),
+            event_value_modes: (0..m.n_event_values())
+                .map(|i| {
+                    let ks = m.modes_of_event_value(i);
+                    ks.iter().map(|&k| k as usize).collect()
+                })
+                .collect(),
+        }
+    }
 }
 
 /// What one integrator family does its own way for the event loop.
@@ -328,5 +373,18 @@ where
     }
     fn roots(&mut self, yp: &[f64], out: &mut [f64]) {
         at_current_point(self, yp, |m, ws, at| m.roots(ws, at, out));
+    }
+    fn event_values(&mut self, yp: &[f64], out: &mut [f64]) {
+        at_current_point(self, yp, |m, ws, at| m.event_values(ws, at, out));
+    }
+    fn set_root_directions(&mut self, dirs: &[i32]) -> Result<(), SolverError> {
+        Solver::set_root_directions(self, dirs)
+    }
+    fn mask_crossing(&mut self, c: usize, masked: bool) {
+        let (m, inputs) = self.system_mut().split();
+        m.mask_crossing(&mut inputs.ws, c, masked);
+    }
+    fn condition_table(&mut self) -> ConditionTable {
+        ConditionTable::of(self.system_mut().split().0)
     }
 }

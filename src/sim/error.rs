@@ -5,6 +5,7 @@ use thiserror::Error;
 use fairway_solver::SolverError;
 
 use super::options::OptionsError;
+use crate::model::Location;
 
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
@@ -43,6 +44,62 @@ pub enum SimError {
         count: usize,
         /// The last interval between firings, s.
         interval: f64,
+    },
+    /// An event or a condition switches back and forth faster than the integrator can follow
+    /// (see `sim::watch::ChatterWatch`): a sliding mode of an `if`, or an event that its own
+    /// actions, or round-off, keep re-arming.
+    #[error(
+        "{what} of `{model}`{} chatters: it switched {count} times within {window:e} s up to \
+         t = {t} s; the integrator cannot follow a switch that fast (a sliding mode, or a \
+         condition that round-off keeps re-arming) -- give the switch a state of its own (a \
+         Boolean discrete variable set by events, so that it switches once), or make the \
+         condition robust to round-off",
+        loc.as_ref().map(|l| format!(" ({l})")).unwrap_or_default()
+    )]
+    Chattering {
+        /// Model name.
+        model: String,
+        /// The event (`event `name` (when `...`)`) or condition (`condition `x < 0``).
+        what: String,
+        /// Where it is written, when known.
+        loc: Option<Location>,
+        /// When it was detected, s.
+        t: f64,
+        /// The switches counted.
+        count: usize,
+        /// The time they took, s.
+        window: f64,
+    },
+    /// The event iteration at one instant did not settle: assignments keep making conditions
+    /// true.
+    #[error(
+        "the events of `{model}` keep firing each other at t = {t} s: after {iterations} \
+         iterations of the event iteration, these still fire: {}; their assignments form a \
+         cycle (each makes another's condition true)",
+        events.iter().map(|e| format!("`{e}`")).collect::<Vec<_>>().join(", ")
+    )]
+    EventIteration {
+        /// Model name.
+        model: String,
+        /// The instant, s.
+        t: f64,
+        /// Iterations done.
+        iterations: usize,
+        /// The conditions of the events that still fire.
+        events: Vec<String>,
+    },
+    /// More events than the event log may hold.
+    #[error(
+        "`{model}` had more than {limit} events by t = {t} s; the event log is bounded -- \
+         shorten the simulation"
+    )]
+    EventBudget {
+        /// Model name.
+        model: String,
+        /// The bound.
+        limit: usize,
+        /// When it was reached, s.
+        t: f64,
     },
     /// A start value is not finite.
     #[error("start value of `{name}` is not finite ({value})")]

@@ -1,18 +1,56 @@
-//! Event handling of the simulation loop: what happens when the integrator stops at a root
-//! (record, re-initialise, flip held branches, restart or stop), the settling of conditions that
-//! sit on their switch at the start, and the watch that ends a run whose events accumulate.
+//! Event handling of the simulation loop, Modelica-style.
 //!
-//! The loop in [`run`](super::run) integrates from output time to output time and hands every
-//! root to [`EventHandler::on_root`]; the handler owns everything that outlives one event (the
-//! event log, the Zeno watch, the summed statistics of finished integrator segments).
+//! Every comparison of the model (in an `if` or an event's `when`) is a *condition* with a held
+//! value (its mode); the continuous ones have a crossing root function `lhs - rhs`, those over
+//! parameters and discrete values only have none. Discrete variables live in the evaluators'
+//! parameter vector after the model's parameters, followed by the `pre()` values.
+//!
+//! At a root (or at the start), in this order:
+//! 1. the conditions take their values: a reported crossing sets its condition (the left limit
+//!    is the other value); a condition the root finder watches both ways keeps its held value;
+//!    any other is evaluated directly (it may be stale);
+//! 2. the `pre()` values take the left-limit values;
+//! 3. event iteration: every `when` condition is evaluated; those that went from false to true
+//!    (against the previous iteration's values, the left limit at first) fire, their actions'
+//!    right-hand sides are all evaluated with the same (pre-action) values, then applied: new
+//!    states (`reinit`), new discrete values (`assign`, then the discrete conditions are
+//!    re-evaluated); the integrator restarts from the new values (so algebraic unknowns follow)
+//!    and conditions whose value the jump changed are re-evaluated; repeat until nothing fires,
+//!    at most [`MAX_EVENT_ITERATIONS`] times;
+//! 4. the watch plan: a condition the model's equations or outputs read is watched both ways; one
+//!    that only `when` conditions read is watched only in the direction(s) whose crossing can
+//!    make some `when` condition true (with the other such conditions free), and masked (its
+//!    root function reads as a constant) when none can, so a relation such as `tau < 0` in
+//!    `locked and tau < 0` does not stop the integrator while `locked` is false;
+//! 5. after a restart, a watched condition whose root function sits exactly on zero, or whose
+//!    held value disagrees with its sign, is settled by a probe step (SUNDIALS does not report a
+//!    function that leaves zero); a change it finds is a switch at this time (step 1 again).
+//!
+//! Every firing and every switch of a continuous condition the equations read goes to the
+//! [`ZenoWatch`] and the [`ChatterWatch`]; the event log is bounded by [`MAX_LOGGED_EVENTS`].
 
 use fairway_solver::{SolverError, Stats};
 
-use super::adapter::Integrator;
+use super::adapter::{ConditionTable, Integrator};
 use super::error::SimError;
 use super::model::CompiledModel;
 use super::options::SimOptions;
 use super::result::EventRecord;
+use super::watch::{ChatterWatch, ZenoWatch};
+use crate::expr::CmpOp;
+use crate::model::{DiscreteKind, Location};
+use crate::reduce::PreSource;
+
+/// Iterations of the event iteration at one instant before the run stops with an error.
+pub(super) const MAX_EVENT_ITERATIONS: usize = 50;
+/// Events logged in one run before it stops with an error (the log lives in memory).
+pub(super) const MAX_LOGGED_EVENTS: usize = 1_000_000;
+/// `when` conditions reading more continuous conditions than this are not masked (the watch
+/// plan enumerates the combinations of the others).
+const MAX_PLANNED_RELATIONS: usize = 6;
+/// Switches settled by probe steps at one instant before the handler gives the decision to the
+/// chattering watch (a bound on the loop, not a tolerance).
+const MAX_SETTLE_ROUNDS: usize = 4 * super::watch::CHATTER_SWITCHES;
 
 /// What the loop does after an event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,13 +65,8 @@ pub(super) enum Flow {
 pub(super) enum LoopError {
     /// The integrator failed.
     Solver(SolverError),
-    /// An event accumulates (see [`ZenoWatch`]).
-    Zeno {
-        event: String,
-        t: f64,
-        count: usize,
-        interval: f64,
-    },
+    /// A simulation error with its message complete but for the model name.
+    Sim(Box<dyn FnOnce(String) -> SimError>),
 }
 
 impl From<SolverError> for LoopError {
@@ -49,97 +82,108 @@ impl LoopError {
                 model: model.name().to_string(),
                 source,
             },
-            LoopError::Zeno {
-                event,
-                t,
-                count,
-                interval,
-            } => SimError::Zeno {
-                model: model.name().to_string(),
-                event,
-                t,
-                count,
-                interval,
-            },
+            LoopError::Sim(make) => make(model.name().to_string()),
         }
     }
 }
 
+/// How the root finder watches one continuous condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Watch {
+    /// SUNDIALS direction: `0` both, `-1` falling, `+1` rising.
+    direction: i32,
+    /// The root function reads as a constant (no crossing matters now).
+    masked: bool,
+}
+
+const BOTH: Watch = Watch {
+    direction: 0,
+    masked: false,
+};
+
 /// The event state of one run.
 pub(super) struct EventHandler<'m> {
     model: &'m CompiledModel,
+    conds: ConditionTable,
+    /// Per event: the continuous conditions its `when` condition reads.
+    event_relations: Vec<Vec<usize>>,
     /// Simulated span `t_end - t_start`, s.
     span: f64,
     events: Vec<EventRecord>,
     stopped_by: Option<String>,
     zeno: ZenoWatch,
+    chatter_events: ChatterWatch,
+    chatter_conditions: ChatterWatch,
+    watch: Vec<Watch>,
     /// Statistics of the integrator segments before the last restart.
     total: Stats,
-    /// Scratch: the outputs and the derivative at the event.
-    outputs: Vec<f64>,
+    // Scratch, sized once.
     yp: Vec<f64>,
+    values: Vec<f64>,
+    outputs: Vec<f64>,
+    direct: Vec<bool>,
+    roots: Vec<f64>,
 }
 
 impl<'m> EventHandler<'m> {
-    pub(super) fn new(model: &'m CompiledModel, opts: &SimOptions) -> Self {
+    pub(super) fn new(
+        model: &'m CompiledModel,
+        opts: &SimOptions,
+        integ: &mut dyn Integrator,
+    ) -> Self {
         let span = opts.t_end - opts.t_start;
+        let conds = integ.condition_table();
+        let n_events = model.events().len();
+        let event_relations = model
+            .events()
+            .items()
+            .iter()
+            .map(|ev| {
+                conds.event_value_modes[ev.condition]
+                    .iter()
+                    .copied()
+                    .filter(|&c| c < conds.n_continuous)
+                    .collect()
+            })
+            .collect();
+        let n_modes = conds.ops.len();
+        let n_roots = conds.n_user_roots + conds.n_continuous;
         Self {
             model,
+            event_relations,
             span,
             events: Vec::new(),
             stopped_by: None,
-            zeno: ZenoWatch::new(model.events().len(), span),
+            zeno: ZenoWatch::new(n_events, span),
+            chatter_events: ChatterWatch::new(n_events, span),
+            chatter_conditions: ChatterWatch::new(conds.n_continuous, span),
+            watch: vec![BOTH; conds.n_continuous],
             total: Stats::default(),
-            outputs: vec![0.0; model.dae().n_outputs()],
             yp: vec![0.0; model.slots().len()],
+            values: vec![0.0; model.dae().n_event_values()],
+            outputs: vec![0.0; model.dae().n_outputs()],
+            direct: vec![false; n_modes],
+            roots: vec![0.0; n_roots],
+            conds,
         }
     }
 
-    /// Fixes the held branch of conditions that sit exactly on their switch at the start.
-    ///
-    /// SUNDIALS does not report a root function that is exactly zero at the initial time and
-    /// then leaves zero, so a condition such as `w < 0` for a joint starting at rest would keep
-    /// whatever branch its value at t0 gave, even when the motion goes the other way. The remedy:
-    /// take one internal step, read on which side each such function left zero, set those
-    /// modes, and start again from the initial point.
-    pub(super) fn settle_initial_modes(
+    /// Before the first step: settles the conditions that sit exactly on their switch at the
+    /// start (see [`settle`](Self::settle); no event fires at the start, a `when` condition
+    /// true there fires once it has been false) and sets the watch plan.
+    pub(super) fn start(
         &mut self,
         integ: &mut dyn Integrator,
         first_out: f64,
-    ) -> Result<(), SolverError> {
-        let n_user = self.model.events().len();
-        let n_cross = integ.inputs().modes.len();
-        if n_cross == 0 {
-            return Ok(());
-        }
-        let mut yp = vec![0.0; self.model.slots().len()];
-        let mut g = vec![0.0; n_user + n_cross];
-        integ.derivative(&mut yp);
-        integ.roots(&yp, &mut g);
-        let on_switch: Vec<usize> = (0..n_cross).filter(|&c| g[n_user + c] == 0.0).collect();
-        if on_switch.is_empty() {
-            return Ok(());
-        }
-        let (t0, y0) = (integ.time(), integ.state().to_vec());
-        integ.step(first_out)?;
-        integ.derivative(&mut yp);
-        integ.roots(&yp, &mut g);
-        let mut now = vec![false; n_cross];
-        integ.conditions(&yp, &mut now);
-        for c in on_switch {
-            if g[n_user + c] != 0.0 {
-                integ.inputs().modes[c] = now[c];
-            }
-        }
-        add_stats(&mut self.total, &integ.stats());
-        integ.restart(t0, &y0, first_out)
+    ) -> Result<(), LoopError> {
+        self.settle(integ, first_out, true)?;
+        self.plan(integ)?;
+        Ok(())
     }
 
-    /// Handles a root at `t` (`which`: SUNDIALS' root information, user events first, then the
-    /// crossings of held conditions): logs the firing events, applies their `reinit`s with the
-    /// pre-event values, flips the held branches whose condition switched, and restarts the
-    /// integrator when anything changed. `next` indexes `times`, the remaining output times; it
-    /// is moved past the event. `record` records the state after a restart.
+    /// Handles a root at `t` (`which`: SUNDIALS' root information). `next` indexes `times`, the
+    /// remaining output times; it is moved past the event. `record` records the state after a
+    /// restart (the loop recorded the one before).
     pub(super) fn on_root(
         &mut self,
         integ: &mut dyn Integrator,
@@ -149,67 +193,443 @@ impl<'m> EventHandler<'m> {
         next: &mut usize,
         record: &mut dyn FnMut(&mut dyn Integrator),
     ) -> Result<Flow, LoopError> {
-        let model = self.model;
-        let n_user = model.events().len();
-        integ.derivative(&mut self.yp);
-        integ.outputs(&self.yp, &mut self.outputs);
-        let mut y = integ.state().to_vec();
-        let mut changed = false;
-        let mut stop = false;
-        // Re-initialisations use the values just before the event (all computed from the same
-        // pre-event outputs, so their order does not matter).
-        for (k, (_, name, ev)) in model.events().iter().enumerate() {
-            if which.get(k).copied().unwrap_or(0) == 0 {
-                continue;
-            }
-            self.events.push(EventRecord {
-                t,
-                name: name.to_string(),
-            });
-            if let Some((interval, count)) = self.zeno.fired(k, t) {
-                return Err(LoopError::Zeno {
-                    event: name.to_string(),
-                    t,
-                    count,
-                    interval,
-                });
-            }
-            for &(slot, out) in &ev.reinit {
-                y[slot.index()] = self.outputs[out];
-                changed = true;
-            }
-            if ev.stop {
-                stop = true;
-                self.stopped_by.get_or_insert_with(|| name.to_string());
-            }
-        }
-        // A crossing root means its condition switched: flip the held branch.
-        for (c, &w) in which.iter().enumerate().skip(n_user) {
-            if w != 0 {
-                let m = &mut integ.inputs().modes[c - n_user];
-                *m = !*m;
-                changed = true;
-            }
-        }
         // Output times the event landed on are covered by its own rows, and the integrator must
         // restart towards a later time (IDA's calc_ic and CVODE's stop time both refuse the
         // current one).
         while *next < times.len() && times[*next] <= t {
             *next += 1;
         }
-        if stop || *next == times.len() {
-            if changed {
-                integ.restart(t, &y, t + self.span * 1e-9)?;
-                record(integ);
+        let last = *next == times.len();
+        let t_next = if last {
+            t + self.span * 1e-9
+        } else {
+            times[*next]
+        };
+        let n_cont = self.conds.n_continuous;
+        let mut crossed: Vec<i32> = (0..n_cont)
+            .map(|c| which.get(self.conds.n_user_roots + c).copied().unwrap_or(0))
+            .collect();
+        let mut restarted = false;
+        let mut stop = false;
+        for _ in 0..MAX_SETTLE_ROUNDS {
+            let step = self.instant(integ, t, &crossed, t_next)?;
+            restarted |= step.restarted;
+            stop |= step.stop;
+            if stop || !step.restarted {
+                break;
             }
-            return Ok(Flow::Stop);
+            match self.settle(integ, t_next, false)? {
+                Some(flipped) => crossed = flipped,
+                None => break,
+            }
         }
-        if changed {
-            add_stats(&mut self.total, &integ.stats());
-            integ.restart(t, &y, times[*next])?;
+        if restarted {
             record(integ);
         }
-        Ok(Flow::Continue)
+        Ok(if stop || last {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        })
+    }
+
+    /// Steps 1–4 of the module docs at one instant; `crossed[c]` is the reported crossing of
+    /// continuous condition `c` (SUNDIALS' sign: `+1` rising, `-1` falling, `0` none).
+    fn instant(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t: f64,
+        crossed: &[i32],
+        t_next: f64,
+    ) -> Result<Instant, LoopError> {
+        let n_cont = self.conds.n_continuous;
+        integ.derivative(&mut self.yp);
+        integ.conditions(&self.yp, &mut self.direct);
+        let held = integ.inputs().modes.clone();
+        let mut pre = held.clone();
+        let mut now = held.clone();
+        for c in 0..n_cont {
+            if crossed[c] != 0 {
+                now[c] = crossed[c] == true_direction(self.conds.ops[c]);
+                pre[c] = !now[c];
+            } else if self.watch[c] != BOTH {
+                pre[c] = self.direct[c];
+                now[c] = self.direct[c];
+            }
+        }
+        self.set_pre_values(integ);
+        integ.inputs().modes.copy_from_slice(&pre);
+        let mut before = self.when_values(integ);
+        integ.inputs().modes.copy_from_slice(&now);
+        let mut restarted = false;
+        let mut stop = false;
+        let mut iteration = 0;
+        loop {
+            let fired = {
+                let after = self.when_values(integ);
+                let fired: Vec<usize> = (0..after.len())
+                    .filter(|&i| after[i] && !before[i])
+                    .collect();
+                before = after;
+                fired
+            };
+            if fired.is_empty() {
+                break;
+            }
+            iteration += 1;
+            if iteration > MAX_EVENT_ITERATIONS {
+                let names = fired
+                    .iter()
+                    .map(|&i| self.model.events().items()[i].text.clone())
+                    .collect();
+                return Err(sim_error(move |model| SimError::EventIteration {
+                    model,
+                    t,
+                    iterations: MAX_EVENT_ITERATIONS,
+                    events: names,
+                }));
+            }
+            let (stops, jumped) = self.fire(integ, t, &fired, t_next)?;
+            stop |= stops;
+            restarted |= jumped;
+        }
+        // After the events' own watch (a chattering event is named as such), the conditions'.
+        for c in (0..n_cont).filter(|&c| crossed[c] != 0) {
+            self.switched(c, t)?;
+        }
+        // A model-read condition that switched changes the equations: restart on the new branch.
+        if !restarted && (0..n_cont).any(|c| now[c] != held[c] && self.conds.read_by_model[c]) {
+            self.restart(integ, t, t_next)?;
+            restarted = true;
+        }
+        if self.plan(integ)? && !restarted {
+            self.restart(integ, t, t_next)?;
+            restarted = true;
+        }
+        Ok(Instant { restarted, stop })
+    }
+
+    /// Fires events `fired` at `t`: logs and watches them, evaluates every action with the
+    /// current values, applies them, restarts the integrator and re-evaluates the conditions the
+    /// jump changed. Returns whether one of them stops the run and whether any had an action
+    /// (and the integrator restarted).
+    fn fire(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t: f64,
+        fired: &[usize],
+        t_next: f64,
+    ) -> Result<(bool, bool), LoopError> {
+        let model = self.model;
+        let n_params = model.params().len();
+        let mut y = integ.state().to_vec();
+        let mut stop = false;
+        let mut assigned = Vec::new();
+        for &i in fired {
+            let (_, name, ev) = model.events().iter().nth(i).expect("event index in range");
+            self.log(i, name, &ev.text, &ev.loc, t)?;
+            for &(slot, v) in &ev.reinit {
+                y[slot.index()] = self.values[v];
+            }
+            for &(d, v) in &ev.assign {
+                let value = match model.discrete()[d.index()].kind {
+                    DiscreteKind::Boolean => f64::from(u8::from(self.values[v] > 0.5)),
+                    DiscreteKind::Integer => self.values[v].round(),
+                    DiscreteKind::Real => self.values[v],
+                };
+                assigned.push((n_params + d.index(), value));
+            }
+            if ev.stop {
+                stop = true;
+                self.stopped_by.get_or_insert_with(|| name.to_string());
+            }
+        }
+        let jumped = !assigned.is_empty()
+            || fired
+                .iter()
+                .any(|&i| !model.events().items()[i].reinit.is_empty());
+        if !jumped {
+            return Ok((stop, false));
+        }
+        let before = self.direct.clone();
+        for (k, v) in assigned {
+            integ.inputs().p[k] = v;
+        }
+        self.restart_at(integ, t, &y, t_next)?;
+        integ.derivative(&mut self.yp);
+        integ.conditions(&self.yp, &mut self.direct);
+        let n_cont = self.conds.n_continuous;
+        let modes = &mut integ.inputs().modes;
+        for k in 0..modes.len() {
+            // Discrete conditions always follow their values; continuous ones when the jump
+            // moved them across their switch.
+            if k >= n_cont || self.direct[k] != before[k] {
+                modes[k] = self.direct[k];
+            }
+        }
+        Ok((stop, true))
+    }
+
+    /// Logs a firing of event `i` and hands it to the watches.
+    fn log(
+        &mut self,
+        i: usize,
+        name: &str,
+        text: &str,
+        loc: &Location,
+        t: f64,
+    ) -> Result<(), LoopError> {
+        if self.events.len() >= MAX_LOGGED_EVENTS {
+            return Err(sim_error(move |model| SimError::EventBudget {
+                model,
+                limit: MAX_LOGGED_EVENTS,
+                t,
+            }));
+        }
+        self.events.push(EventRecord {
+            t,
+            name: name.to_string(),
+        });
+        if let Some((interval, count)) = self.zeno.fired(i, t) {
+            let event = name.to_string();
+            return Err(sim_error(move |model| SimError::Zeno {
+                model,
+                event,
+                t,
+                count,
+                interval,
+            }));
+        }
+        if let Some((count, window)) = self.chatter_events.switched(i, t) {
+            let what = format!("event `{name}` (when `{text}`)");
+            let loc = Some(loc.clone());
+            return Err(sim_error(move |model| SimError::Chattering {
+                model,
+                what,
+                loc,
+                t,
+                count,
+                window,
+            }));
+        }
+        Ok(())
+    }
+
+    /// Hands a switch of continuous condition `c` at `t` to the chattering watch.
+    fn switched(&mut self, c: usize, t: f64) -> Result<(), LoopError> {
+        let Some((count, window)) = self.chatter_conditions.switched(c, t) else {
+            return Ok(());
+        };
+        let (what, loc) = self.model.describe_condition(&self.conds, c);
+        Err(sim_error(move |model| SimError::Chattering {
+            model,
+            what,
+            loc,
+            t,
+            count,
+            window,
+        }))
+    }
+
+    /// Sets the `pre()` values to the values at the current point (the left limit of the
+    /// event): a discrete variable's is already its value between events.
+    fn set_pre_values(&mut self, integ: &mut dyn Integrator) {
+        let model = self.model;
+        let n_params = model.params().len();
+        let base = n_params + model.discrete().len();
+        if model.pre().iter().any(|s| matches!(s, PreSource::Var(_))) {
+            integ.outputs(&self.yp, &mut self.outputs);
+        }
+        let p = &mut integ.inputs().p;
+        for (k, src) in model.pre().iter().enumerate() {
+            p[base + k] = match *src {
+                PreSource::Discrete(d) => p[n_params + d.index()],
+                PreSource::Var(v) => self.outputs[v.index()],
+            };
+        }
+    }
+
+    /// The `pre()` values of discrete variables follow them again after an event.
+    fn catch_up_pre_values(&mut self, integ: &mut dyn Integrator) {
+        let model = self.model;
+        let n_params = model.params().len();
+        let base = n_params + model.discrete().len();
+        let p = &mut integ.inputs().p;
+        for (k, src) in model.pre().iter().enumerate() {
+            if let PreSource::Discrete(d) = *src {
+                p[base + k] = p[n_params + d.index()];
+            }
+        }
+    }
+
+    /// Every `when` condition's truth value at the current point with the current modes.
+    fn when_values(&mut self, integ: &mut dyn Integrator) -> Vec<bool> {
+        integ.derivative(&mut self.yp);
+        integ.event_values(&self.yp, &mut self.values);
+        self.model
+            .events()
+            .items()
+            .iter()
+            .map(|ev| self.values[ev.condition] > 0.5)
+            .collect()
+    }
+
+    /// Restarts at the current point with the current state (new modes or discrete values).
+    fn restart(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t: f64,
+        t_next: f64,
+    ) -> Result<(), LoopError> {
+        let y = integ.state().to_vec();
+        self.restart_at(integ, t, &y, t_next)
+    }
+
+    fn restart_at(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t: f64,
+        y: &[f64],
+        t_next: f64,
+    ) -> Result<(), LoopError> {
+        add_stats(&mut self.total, &integ.stats());
+        integ.restart(t, y, t_next)?;
+        Ok(())
+    }
+
+    /// Step 4 of the module docs: the watch plan for the current modes and discrete values.
+    /// Applies it; returns whether a mask changed (the root functions changed: restart).
+    fn plan(&mut self, integ: &mut dyn Integrator) -> Result<bool, LoopError> {
+        self.catch_up_pre_values(integ);
+        let n_cont = self.conds.n_continuous;
+        // (up, down): a crossing to true / to false can make some `when` condition true.
+        let mut interest = vec![(false, false); n_cont];
+        let mut unplanned = vec![false; n_cont];
+        let saved = integ.inputs().modes.clone();
+        for (i, rel) in self.event_relations.clone().iter().enumerate() {
+            // Conditions the model reads are watched both ways anyway: fix them at their value.
+            let free: Vec<usize> = rel
+                .iter()
+                .copied()
+                .filter(|&c| !self.conds.read_by_model[c])
+                .collect();
+            if free.len() > MAX_PLANNED_RELATIONS {
+                free.iter().for_each(|&c| unplanned[c] = true);
+                continue;
+            }
+            for combo in 0..(1usize << free.len()) {
+                for (b, &c) in free.iter().enumerate() {
+                    integ.inputs().modes[c] = combo & (1 << b) != 0;
+                }
+                let truth = self.when_values(integ)[i];
+                for (b, &c) in free.iter().enumerate() {
+                    let value = combo & (1 << b) != 0;
+                    // Flip c in this combination: does the condition go false -> true?
+                    integ.inputs().modes[c] = !value;
+                    let flipped = self.when_values(integ)[i];
+                    integ.inputs().modes[c] = value;
+                    if truth && !flipped {
+                        if value {
+                            interest[c].0 = true;
+                        } else {
+                            interest[c].1 = true;
+                        }
+                    }
+                }
+            }
+            integ.inputs().modes.copy_from_slice(&saved);
+        }
+        integ.inputs().modes.copy_from_slice(&saved);
+        let mut plan = Vec::with_capacity(n_cont);
+        for c in 0..n_cont {
+            let to_true = true_direction(self.conds.ops[c]);
+            plan.push(if self.conds.read_by_model[c] || unplanned[c] {
+                BOTH
+            } else {
+                match interest[c] {
+                    (true, true) => BOTH,
+                    (true, false) => Watch {
+                        direction: to_true,
+                        masked: false,
+                    },
+                    (false, true) => Watch {
+                        direction: -to_true,
+                        masked: false,
+                    },
+                    (false, false) => Watch {
+                        direction: 0,
+                        masked: true,
+                    },
+                }
+            });
+        }
+        let masks_changed = plan
+            .iter()
+            .zip(&self.watch)
+            .any(|(a, b)| a.masked != b.masked);
+        if plan != self.watch {
+            for (c, w) in plan.iter().enumerate() {
+                integ.mask_crossing(c, w.masked);
+            }
+            let mut dirs = vec![0; self.conds.n_user_roots];
+            dirs.extend(plan.iter().map(|w| w.direction));
+            integ.set_root_directions(&dirs)?;
+            self.watch = plan;
+        }
+        Ok(masks_changed)
+    }
+
+    /// Step 5 of the module docs: watched conditions whose root function is exactly zero, or
+    /// whose held value disagrees with the sign, are decided by one probe step (SUNDIALS does
+    /// not report a root function that leaves zero). At the start (`initial`) only those exactly
+    /// on zero are probed and a change is no switch. Returns the changes as crossings (`None`
+    /// when nothing changed); the integrator is back at the point it started from.
+    fn settle(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t_next: f64,
+        initial: bool,
+    ) -> Result<Option<Vec<i32>>, LoopError> {
+        let n_cont = self.conds.n_continuous;
+        let off = self.conds.n_user_roots;
+        if n_cont == 0 {
+            return Ok(None);
+        }
+        integ.derivative(&mut self.yp);
+        integ.roots(&self.yp, &mut self.roots);
+        integ.conditions(&self.yp, &mut self.direct);
+        let held = integ.inputs().modes.clone();
+        let doubtful: Vec<usize> = (0..n_cont)
+            .filter(|&c| !self.watch[c].masked)
+            .filter(|&c| {
+                self.roots[off + c] == 0.0
+                    || (!initial && self.direct[c] != held[c] && self.conds.read_by_model[c])
+            })
+            .collect();
+        if doubtful.is_empty() {
+            return Ok(None);
+        }
+        let (t0, y0) = (integ.time(), integ.state().to_vec());
+        integ.step(t_next)?;
+        integ.derivative(&mut self.yp);
+        integ.roots(&self.yp, &mut self.roots);
+        integ.conditions(&self.yp, &mut self.direct);
+        let mut crossed = vec![0; n_cont];
+        let mut changed = false;
+        for c in doubtful {
+            if self.roots[off + c] == 0.0 || self.direct[c] == held[c] {
+                continue;
+            }
+            if initial {
+                integ.inputs().modes[c] = self.direct[c];
+            } else {
+                let to_true = true_direction(self.conds.ops[c]);
+                crossed[c] = if self.direct[c] { to_true } else { -to_true };
+            }
+            changed = true;
+        }
+        self.restart_at(integ, t0, &y0, t_next)?;
+        Ok((changed && !initial).then_some(crossed))
     }
 
     /// The event log, the event that stopped the run (if any) and the statistics summed over
@@ -221,6 +641,25 @@ impl<'m> EventHandler<'m> {
         add_stats(&mut self.total, &integ.stats());
         (self.events, self.stopped_by, self.total)
     }
+}
+
+/// What one instant did.
+struct Instant {
+    restarted: bool,
+    stop: bool,
+}
+
+/// The SUNDIALS direction of the crossing that makes `lhs cmp rhs` true (`lhs - rhs` falls
+/// through zero for `<`, rises for `>`).
+fn true_direction(cmp: CmpOp) -> i32 {
+    match cmp {
+        CmpOp::Lt | CmpOp::Le => -1,
+        CmpOp::Gt | CmpOp::Ge => 1,
+    }
+}
+
+fn sim_error(make: impl FnOnce(String) -> SimError + 'static) -> LoopError {
+    LoopError::Sim(Box::new(make))
 }
 
 fn add_stats(total: &mut Stats, s: &Stats) {
@@ -236,50 +675,4 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     total.last_order = s.last_order;
     total.last_step = s.last_step;
     total.current_time = s.current_time;
-}
-
-/// Detects Zeno behaviour: an event whose firings come ever faster towards an accumulation
-/// point (a ball bouncing with restitution below 1 bounces infinitely often before a finite
-/// time). Past that point the integrator cannot resolve the events and the model leaves its
-/// domain silently (the ball falls through the floor), so the run stops with an error instead.
-/// The rule: [`ZENO_FIRINGS`] consecutive firings of one event, each less than
-/// [`ZENO_RATIO`] times the previous interval, the last interval below
-/// [`ZENO_SPAN`] of the simulated span. A periodic event (constant intervals) never trips it.
-struct ZenoWatch {
-    /// Per user event: time of the last firing, last interval, consecutive shrinking firings.
-    last: Vec<(Option<f64>, Option<f64>, usize)>,
-    span: f64,
-}
-
-/// Consecutive geometrically shrinking firings that make an accumulation.
-const ZENO_FIRINGS: usize = 8;
-/// Interval ratio below which a firing counts as shrinking.
-const ZENO_RATIO: f64 = 0.9;
-/// Interval, as a fraction of the simulated span, below which shrinking firings are Zeno.
-const ZENO_SPAN: f64 = 1e-6;
-
-impl ZenoWatch {
-    fn new(n_events: usize, span: f64) -> Self {
-        Self {
-            last: vec![(None, None, 0); n_events],
-            span,
-        }
-    }
-
-    /// Records a firing of event `k` at `t`; returns the interval and count when it is Zeno.
-    fn fired(&mut self, k: usize, t: f64) -> Option<(f64, usize)> {
-        let (last_t, last_dt, count) = &mut self.last[k];
-        if let Some(lt) = *last_t {
-            let dt = t - lt;
-            let shrinking = last_dt.is_some_and(|p| dt < ZENO_RATIO * p);
-            *count = if shrinking { *count + 1 } else { 0 };
-            *last_dt = Some(dt);
-            if *count >= ZENO_FIRINGS && dt < ZENO_SPAN * self.span {
-                *last_t = Some(t);
-                return Some((dt, *count));
-            }
-        }
-        *last_t = Some(t);
-        None
-    }
 }

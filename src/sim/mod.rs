@@ -10,6 +10,7 @@ pub mod options;
 pub mod params;
 pub mod result;
 pub mod run;
+mod watch;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use error::SimError;

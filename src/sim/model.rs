@@ -9,23 +9,42 @@
 //! [`ParamSet`].
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
-use crate::expr::{CmpOp, ExprId};
+use crate::expr::ExprId;
+use crate::model::{DiscreteKind, Location};
 use crate::reduce::{
-    EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, StructureReport, Table,
+    DiscreteId, EventId, FlatVarId, Names, ParamId, ParamTable, PreSource, ReducedSystem, SlotId,
+    StructureReport, Table,
 };
 
 use super::params::ParamSet;
 
-/// An event as the simulator needs it (its name is in [`CompiledModel::events`]).
+/// An event (a `when` clause) as the simulator needs it (its name is in
+/// [`CompiledModel::events`]). Indices point into the evaluators' event values.
 #[derive(Clone, Debug)]
 pub struct EventInfo {
-    /// SUNDIALS root direction: −1 when the condition `lhs < rhs` becomes true (lhs − rhs
-    /// falls through zero), +1 for `lhs > rhs`.
-    pub direction: i32,
-    /// `(slot, index into the outputs)` of each re-initialisation.
+    /// The event value that is the condition's truth value (1 or 0).
+    pub condition: usize,
+    /// The condition as written.
+    pub text: String,
+    /// `(slot, event value)` of each re-initialisation.
     pub reinit: Vec<(SlotId, usize)>,
+    /// `(discrete variable, event value)` of each assignment.
+    pub assign: Vec<(DiscreteId, usize)>,
     /// Whether the simulation stops.
     pub stop: bool,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// A discrete variable as the simulator needs it.
+#[derive(Clone, Debug)]
+pub struct DiscreteInfo {
+    /// Flat name.
+    pub name: String,
+    /// Boolean, Integer or Real (an assigned value is made 0/1, rounded, or kept).
+    pub kind: DiscreteKind,
+    /// Where it is declared.
+    pub loc: Location,
 }
 
 /// A model ready to simulate.
@@ -39,6 +58,8 @@ pub struct CompiledModel {
     vars: Names<FlatVarId>,
     params: ParamTable,
     events: Table<EventId, EventInfo>,
+    discrete: Vec<DiscreteInfo>,
+    pre: Vec<PreSource>,
     report: StructureReport,
     /// Parameter defaults and start values, compiled (evaluated once per simulation).
     programs: ParamPrograms,
@@ -47,32 +68,50 @@ pub struct CompiledModel {
 impl CompiledModel {
     /// Compiles the reduced system into evaluators.
     pub fn compile(mut sys: ReducedSystem) -> Result<Self, EvalError> {
-        let n_p = sys.params().len();
+        // The evaluators' parameter vector: the model's parameters, the discrete variables,
+        // the pre() values.
+        let n_p = sys.params().len() + sys.discrete().len() + sys.pre().len();
         let n_vars = sys.var_values().len();
-        let mut outputs: Vec<ExprId> = sys.var_values().iter().map(|e| e.id()).collect();
-        let ids: Vec<EventId> = sys.events().names().ids().collect();
-        let roots: Vec<ExprId> = ids.into_iter().map(|k| sys.crossing(k).id()).collect();
-        // Each re-initialisation value is one more output, after the recorded variables.
+        let outputs: Vec<ExprId> = sys.var_values().iter().map(|e| e.id()).collect();
+        // Each event contributes its condition's truth value and its actions' right-hand sides
+        // to the event values.
+        let mut values: Vec<ExprId> = Vec::new();
+        let mut push = |e: ExprId| {
+            values.push(e);
+            values.len() - 1
+        };
         let events = sys.events().map(|ev| EventInfo {
-            direction: match ev.cmp {
-                CmpOp::Lt | CmpOp::Le => -1,
-                CmpOp::Gt | CmpOp::Ge => 1,
-            },
+            condition: push(ev.condition.id()),
+            text: ev.text.clone(),
             reinit: ev
                 .reinit
                 .iter()
-                .map(|&(slot, value)| {
-                    outputs.push(value.id());
-                    (slot, outputs.len() - 1)
-                })
+                .map(|&(slot, value)| (slot, push(value.id())))
+                .collect(),
+            assign: ev
+                .assign
+                .iter()
+                .map(|&(d, value)| (d, push(value.id())))
                 .collect(),
             stop: ev.stop,
+            loc: ev.loc.clone(),
         });
+        let discrete = sys
+            .discrete()
+            .iter()
+            .map(|d| DiscreteInfo {
+                name: d.name.clone(),
+                kind: d.kind,
+                loc: d.loc.clone(),
+            })
+            .collect();
+        let pre = sys.pre().to_vec();
+        let roots: Vec<ExprId> = Vec::new();
         let ids = |es: &[crate::reduce::SlotExpr]| es.iter().map(|e| e.id()).collect::<Vec<_>>();
         let n_y = sys.slots().len();
         let residuals = ids(sys.residuals());
         let rhs = sys.ode_rhs().map(ids);
-        let dae = CompiledDae::compile(
+        let dae = CompiledDae::compile_with_events(
             sys.arena_mut(),
             &DaeSpec {
                 n_y,
@@ -81,9 +120,10 @@ impl CompiledModel {
                 roots: roots.clone(),
                 outputs: outputs.clone(),
             },
+            &values,
         )?;
         let ode = match rhs {
-            Some(rhs) => Some(CompiledOde::compile(
+            Some(rhs) => Some(CompiledOde::compile_with_events(
                 sys.arena_mut(),
                 &OdeSpec {
                     n_y,
@@ -92,12 +132,15 @@ impl CompiledModel {
                     roots,
                     outputs,
                 },
+                &values,
             )?),
             None => None,
         };
-        debug_assert!(n_vars <= dae.n_outputs());
-        let programs =
-            ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &ids(sys.starts()))?;
+        debug_assert!(n_vars == dae.n_outputs());
+        // Start values: the slots', then the discrete variables'.
+        let mut starts = ids(sys.starts());
+        starts.extend(sys.discrete().iter().map(|d| d.start.id()));
+        let programs = ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &starts)?;
         let t = sys.into_tables();
         Ok(Self {
             name: t.name,
@@ -108,6 +151,8 @@ impl CompiledModel {
             vars: t.vars,
             params: t.params,
             events,
+            discrete,
+            pre,
             report: t.report,
             programs,
         })
@@ -138,7 +183,8 @@ impl CompiledModel {
         self.n_states
     }
 
-    /// Names of the recorded variables (every flat variable; the columns of a result).
+    /// Names of the recorded variables (every flat variable, then every discrete variable; the
+    /// columns of a result).
     pub fn vars(&self) -> &Names<FlatVarId> {
         &self.vars
     }
@@ -186,7 +232,45 @@ impl CompiledModel {
     /// Start values of the y slots for parameters `p` (derivatives start at zero; the
     /// integrator makes them consistent).
     pub fn start_values(&self, p: &[f64]) -> Vec<f64> {
-        self.programs.starts(p)
+        let mut s = self.programs.starts(p);
+        s.truncate(self.slots.len());
+        s
+    }
+
+    /// The discrete variables (recorded after the flat variables, see [`vars`](Self::vars)).
+    pub fn discrete(&self) -> &[DiscreteInfo] {
+        &self.discrete
+    }
+
+    /// What each `pre()` value of the evaluators' parameter vector holds.
+    pub fn pre(&self) -> &[PreSource] {
+        &self.pre
+    }
+
+    /// The evaluators' parameter vector for model parameters `p`: `p`, then the discrete
+    /// variables' start values, then the `pre()` values (a discrete variable's start; a
+    /// continuous variable's is set at each event).
+    pub fn evaluator_parameters(&self, p: &[f64]) -> Vec<f64> {
+        let starts = self.programs.starts(p);
+        let discrete = &starts[self.slots.len()..];
+        let mut full = p.to_vec();
+        full.extend_from_slice(discrete);
+        full.extend(self.pre.iter().map(|s| match *s {
+            PreSource::Discrete(j) => discrete[j.index()],
+            PreSource::Var(_) => 0.0,
+        }));
+        full
+    }
+
+    /// A continuous condition of the evaluator whose table is `conds`, for messages: its text
+    /// and, when known, where it is written.
+    pub(super) fn describe_condition(
+        &self,
+        conds: &super::adapter::ConditionTable,
+        c: usize,
+    ) -> (String, Option<Location>) {
+        let op = conds.ops.get(c).map_or("?", |o| o.symbol());
+        (format!("condition #{c} (a comparison `{op}`)"), None)
     }
 
     /// The compiled parameter programs (for [`ParamSet::values`]).

@@ -22,6 +22,8 @@ pub fn simulate(
 ) -> Result<SimResult, SimError> {
     validate(model, p, opts)?;
     let y0 = model.start_values(p);
+    // The evaluators' parameters: the model's, then the discrete values (`sim::events`).
+    let p = &model.evaluator_parameters(p);
     for (name, &v) in model.slots().as_slice().iter().zip(&y0) {
         if !v.is_finite() {
             return Err(SimError::BadStart {
@@ -50,7 +52,7 @@ pub fn simulate(
         SolverChoice::Ida | SolverChoice::Auto => {
             let yp0 = vec![0.0; y0.len()];
             let sys = Adapter::at_start(model.dae(), p, t0, &y0, &yp0);
-            let o = integrator_options(model, model.dae(), opts, tol);
+            let o = integrator_options(model.dae(), opts, tol);
             let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
             initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
             run_loop(model, &mut ida, opts, &times, "ida")
@@ -65,7 +67,7 @@ pub fn simulate(
                 (Method::Bdf, "cvode-bdf")
             };
             let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
-            let o = CvodeOptions::from_ida(method, integrator_options(model, ode, opts, tol));
+            let o = CvodeOptions::from_ida(method, integrator_options(ode, opts, tol));
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
             run_loop(model, &mut cv, opts, &times, name)
         }
@@ -76,21 +78,15 @@ pub fn simulate(
 /// The settings both integrators get from the simulation options (CVODE adds its method): the
 /// one place for a setting that applies to either, such as a linear-solver choice.
 ///
-/// User events watch one direction; held-branch crossings both (one per condition of the
-/// evaluator that integrates: the DAE's or the ODE's tapes number them).
+/// One root function per continuous condition of the evaluator that integrates (the DAE's or the
+/// ODE's tapes number them).
 fn integrator_options<K>(
-    model: &CompiledModel,
     evaluator: &Compiled<K>,
     opts: &SimOptions,
     tol: Tolerances,
 ) -> IdaOptions {
-    let directions = model
-        .events()
-        .items()
-        .iter()
-        .map(|e| e.direction)
-        .chain(std::iter::repeat_n(0, evaluator.n_crossings()))
-        .collect();
+    // Both ways at first; the event handler sets each condition's direction (`sim::events`).
+    let directions = vec![0; evaluator.n_roots()];
     IdaOptions {
         tol,
         max_step: opts.max_step,
@@ -235,8 +231,8 @@ fn run_loop(
         times: Vec::with_capacity(times.len() + 1),
         rows: Vec::with_capacity(times.len() + 1),
     };
-    let mut handler = EventHandler::new(model, opts);
-    handler.settle_initial_modes(integ, times[0])?;
+    let mut handler = EventHandler::new(model, opts, integ);
+    handler.start(integ, times[0])?;
     rec.record(integ);
     let mut next = 0;
     while next < times.len() {

@@ -48,18 +48,23 @@ impl DragBand {
             .ok_or_else(|| bad(format!("`{COMPONENT}` has no equation `C_D = ...`")))?;
         let rhs = eq.text.split_once('=').map_or("", |(_, r)| r);
         let mut arena = ExprArena::new();
-        let cd = parse_expr(rhs, &mut arena, &mut |name, _, arena| {
-            let slot = match name {
-                "S" => SLOT_S,
-                "Re" => SLOT_RE,
-                _ => PARAMETERS
-                    .iter()
-                    .position(|p| p.name == name)
-                    .ok_or_else(|| format!("`{name}` is neither a fitted coefficient, S nor Re"))?
-                    as u32,
-            };
-            Ok(arena.param(slot))
-        })
+        let cd = parse_expr(
+            rhs,
+            &mut arena,
+            &mut |name: &str, _, arena: &mut ExprArena| {
+                let slot = match name {
+                    "S" => SLOT_S,
+                    "Re" => SLOT_RE,
+                    _ => PARAMETERS
+                        .iter()
+                        .position(|p| p.name == name)
+                        .ok_or_else(|| {
+                            format!("`{name}` is neither a fitted coefficient, S nor Re")
+                        })? as u32,
+                };
+                Ok(arena.param(slot))
+            },
+        )
         .map_err(|e| bad(format!("{}: `{}`: {e}", eq.loc, eq.text)))?;
         Ok(Self { arena, cd })
     }
