@@ -46,14 +46,7 @@ impl Conditions {
         let mut seen = std::collections::HashSet::new();
         let (mut continuous, mut discrete) = (Vec::new(), Vec::new());
         for id in reachable(arena, roots, IfSemantics::Held) {
-            if let Node::If {
-                kind: IfKind::Event,
-                cmp,
-                lhs,
-                rhs,
-                ..
-            } = arena.node(id)
-            {
+            if let Some((cmp, lhs, rhs)) = arena.node(id).event_comparison() {
                 let c = Condition { cmp, lhs, rhs };
                 if seen.insert(c) {
                     let params_only = arena

@@ -7,7 +7,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::expr::{CmpOp, ExprArena, ExprId, IfKind, Node};
+use crate::expr::{CmpOp, ExprArena, ExprId};
 
 use super::compile::{compile, Ifs};
 use super::events::{reachable, Condition, Conditions, IfSemantics};
@@ -19,15 +19,9 @@ use super::tape::{Instr, Slot, Tape};
 fn modes_read(arena: &ExprArena, e: ExprId, conditions: &Conditions) -> Vec<u32> {
     let mut ks: Vec<u32> = reachable(arena, &[e], IfSemantics::Held)
         .into_iter()
-        .filter_map(|id| match arena.node(id) {
-            Node::If {
-                kind: IfKind::Event,
-                cmp,
-                lhs,
-                rhs,
-                ..
-            } => conditions.mode_of(&Condition { cmp, lhs, rhs }),
-            _ => None,
+        .filter_map(|id| {
+            let (cmp, lhs, rhs) = arena.node(id).event_comparison()?;
+            conditions.mode_of(&Condition { cmp, lhs, rhs })
         })
         .collect();
     ks.sort_unstable();

@@ -278,6 +278,20 @@ pub enum Node {
 }
 
 impl Node {
+    /// The comparison `(cmp, lhs, rhs)` of an event-guarded `if`, `None` for any other node.
+    pub fn event_comparison(&self) -> Option<(CmpOp, ExprId, ExprId)> {
+        match *self {
+            Node::If {
+                kind: IfKind::Event,
+                cmp,
+                lhs,
+                rhs,
+                ..
+            } => Some((cmp, lhs, rhs)),
+            _ => None,
+        }
+    }
+
     /// The node's children in order.
     pub fn children(&self) -> impl Iterator<Item = ExprId> {
         let (arr, n): ([ExprId; 4], usize) = match *self {

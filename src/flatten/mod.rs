@@ -14,7 +14,7 @@ pub mod expand;
 pub mod instantiate;
 pub mod resolve;
 
-use crate::expr::{ExprArena, ExprId};
+use crate::expr::{CmpOp, ExprArena, ExprId};
 use crate::model::{DiscreteKind, Library, Location};
 use crate::units::Dimension;
 
@@ -155,6 +155,45 @@ pub enum PreOf {
     Var(u32),
 }
 
+/// An event-guarded comparison of the flat model and the text it is written in: what a
+/// message about a switch (chattering, a sliding mode) points at.
+#[derive(Clone, Debug)]
+pub struct FlatRelation {
+    /// The comparison.
+    pub cmp: CmpOp,
+    /// Left side.
+    pub lhs: ExprId,
+    /// Right side.
+    pub rhs: ExprId,
+    /// The equation or event condition, as written (with its instance).
+    pub text: String,
+    /// Where that is written.
+    pub loc: Location,
+}
+
+impl FlatRelation {
+    /// Every event-guarded comparison reachable from `roots`, attributed to `text` at `loc`.
+    pub(crate) fn collect(
+        arena: &ExprArena,
+        roots: &[ExprId],
+        text: &str,
+        loc: &Location,
+        out: &mut Vec<FlatRelation>,
+    ) {
+        for id in arena.reachable(roots) {
+            if let Some((cmp, lhs, rhs)) = arena.node(id).event_comparison() {
+                out.push(FlatRelation {
+                    cmp,
+                    lhs,
+                    rhs,
+                    text: text.to_string(),
+                    loc: loc.clone(),
+                });
+            }
+        }
+    }
+}
+
 /// An event (a `when` clause) of the flat model.
 #[derive(Clone, Debug)]
 pub struct FlatEvent {
@@ -194,6 +233,9 @@ pub struct FlatModel {
     pub discrete: Vec<FlatDiscrete>,
     /// `pre()` slots (`Symbol::Disc(discrete.len() + k)` is `pre[k]`).
     pub pre: Vec<PreOf>,
+    /// Every event-guarded comparison of the equations and event conditions, with the text it
+    /// is written in (the first occurrence is named in messages).
+    pub relations: Vec<FlatRelation>,
 }
 
 impl FlatModel {

@@ -7,7 +7,9 @@ use std::collections::HashMap;
 use super::connect::connection_equations;
 use super::error::{suggest, FlattenError};
 use super::instantiate::{Declarations, Entity, PendingValue, Scope};
-use super::{EquationOrigin, FlatDiscrete, FlatEquation, FlatModel, FlatParam, FlatVar, PreOf};
+use super::{
+    EquationOrigin, FlatDiscrete, FlatEquation, FlatModel, FlatParam, FlatRelation, FlatVar, PreOf,
+};
 use crate::expr::diff::DiffError;
 use crate::expr::parse::{parse_equation, parse_expr, ParseError, ParseErrorKind, Resolver, Span};
 use crate::expr::Resolve;
@@ -363,6 +365,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
     }
 
     let mut equations = Vec::new();
+    let mut relations = Vec::new();
     for (scope, text) in &decls.equations {
         let context = format!("equation `{}` of {}", text.text, scope.describe);
         let (lhs, rhs) = parse_in_scope(
@@ -375,6 +378,11 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
             |t, a, r| parse_equation(t, a, r),
         )?;
         dims.check(&arena, lhs, rhs, &text.loc, &context)?;
+        let written = match scope.prefix.trim_end_matches('.') {
+            "" => format!("equation `{}`", text.text),
+            inst => format!("equation `{}` of {inst}", text.text),
+        };
+        FlatRelation::collect(&arena, &[lhs, rhs], &written, &text.loc, &mut relations);
         equations.push(FlatEquation {
             lhs,
             rhs,
@@ -409,6 +417,10 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
         })
         .collect::<Result<Vec<_>, FlattenError>>()?;
     let events = super::events::resolve_events(&names, &mut arena, &dims)?;
+    for e in &events {
+        let written = format!("event `{}` (when `{}`)", e.name, e.text);
+        FlatRelation::collect(&arena, &[e.condition], &written, &e.loc, &mut relations);
+    }
     let pre = names.pre_slots();
 
     Ok(FlatModel {
@@ -420,6 +432,7 @@ pub fn resolve(decls: Declarations) -> Result<FlatModel, FlattenError> {
         events,
         discrete,
         pre,
+        relations,
     })
 }
 

@@ -15,7 +15,9 @@ use super::ids::{
     DiscreteId, EventId, FlatVarId, Names, ParamInfo, ParamTable, SlotId, Table, TypedIndex,
 };
 use super::report::{StructureReport, Verdict, Warning};
-use super::system::{PreSource, ReducedDiscrete, ReducedEvent, ReducedSystem, SlotExpr};
+use super::system::{
+    PreSource, ReducedDiscrete, ReducedEvent, ReducedRelation, ReducedSystem, SlotExpr,
+};
 use crate::expr::{ExprArena, ExprId, Symbol};
 use crate::flatten::{FlatVar, PreOf};
 
@@ -164,6 +166,7 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
         .map(|&v| SlotExpr::new(start_of_set(arena, &a.flat.vars, &a.aliases, v)))
         .collect();
     let events = events(&mut a, &c, &layout, &mut relabel)?;
+    let relations = relations(&mut a, &c, &mut relabel);
     let warnings = warnings(&a);
 
     // Every derivative solved and nothing algebraic kept: an explicit ODE.
@@ -246,6 +249,7 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
                 PreOf::Var(i) => PreSource::Var(FlatVarId::from_raw(i)),
             })
             .collect(),
+        relations,
         report,
         arena: flat.arena,
     })
@@ -300,6 +304,23 @@ fn events(
         out.push((ev.name.clone(), event));
     }
     Ok(Table::new(out))
+}
+
+/// The flat comparisons on the layout, relabelled like the events' conditions.
+fn relations(a: &mut Aliased, c: &Causal, relabel: &mut Relabel) -> Vec<ReducedRelation> {
+    let arena = &mut a.flat.arena;
+    let mut side = |e| relabel.event_side(arena, &a.aliases, &c.solution, e);
+    a.flat
+        .relations
+        .iter()
+        .map(|r| ReducedRelation {
+            cmp: r.cmp,
+            lhs: side(r.lhs),
+            rhs: side(r.rhs),
+            text: r.text.clone(),
+            loc: r.loc.clone(),
+        })
+        .collect()
 }
 
 /// Start values that cannot be honoured.

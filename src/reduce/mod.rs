@@ -42,7 +42,10 @@ pub use ids::{
     DiscreteId, EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table,
 };
 pub use report::{BlockReport, StructureReport, Verdict, Warning};
-pub use system::{PreSource, ReducedDiscrete, ReducedEvent, ReducedSystem, SlotExpr, SystemTables};
+pub use system::{
+    PreSource, ReducedDiscrete, ReducedEvent, ReducedRelation, ReducedSystem, SlotExpr,
+    SystemTables,
+};
 
 /// Options of the simplification.
 #[derive(Clone, Copy, Debug)]

@@ -1,7 +1,7 @@
 //! The result of the reduction: the system on the integrator's layout, as the evaluator and the
 //! simulator consume it.
 
-use crate::expr::{ExprArena, ExprId};
+use crate::expr::{CmpOp, ExprArena, ExprId};
 use crate::model::{DiscreteKind, Location};
 
 use super::ids::{DiscreteId, EventId, FlatVarId, Names, ParamTable, SlotId, Table};
@@ -48,6 +48,21 @@ pub struct ReducedEvent {
     pub loc: Location,
 }
 
+/// An event-guarded comparison on the layout and the text it is written in (for messages).
+#[derive(Clone, Debug)]
+pub struct ReducedRelation {
+    /// The comparison.
+    pub cmp: CmpOp,
+    /// Left side.
+    pub lhs: SlotExpr,
+    /// Right side.
+    pub rhs: SlotExpr,
+    /// The equation or event, as written.
+    pub text: String,
+    /// Where that is written.
+    pub loc: Location,
+}
+
 /// A discrete variable: on the layout, its value is parameter `n_params + index`.
 #[derive(Clone, Debug)]
 pub struct ReducedDiscrete {
@@ -90,6 +105,7 @@ pub struct ReducedSystem {
     pub(super) events: Table<EventId, ReducedEvent>,
     pub(super) discrete: Vec<ReducedDiscrete>,
     pub(super) pre: Vec<PreSource>,
+    pub(super) relations: Vec<ReducedRelation>,
     pub(super) report: StructureReport,
 }
 
@@ -189,6 +205,12 @@ impl ReducedSystem {
     /// `params().len() + j`. They are recorded after the flat variables ([`vars`](Self::vars)).
     pub fn discrete(&self) -> &[ReducedDiscrete] {
         &self.discrete
+    }
+
+    /// Every event-guarded comparison of the model with the text it is written in, relabelled
+    /// like the equations (so a compiled condition can be looked up by its sides).
+    pub fn relations(&self) -> &[ReducedRelation] {
+        &self.relations
     }
 
     /// The `pre()` values: the `k`-th is parameter `params().len() + discrete().len() + k`.

@@ -7,6 +7,45 @@ use fairway_solver::SolverError;
 use super::options::OptionsError;
 use crate::model::Location;
 
+/// How a switch was seen to chatter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Chatter {
+    /// It switched `count` times within `window` s.
+    Switches {
+        /// The switches counted.
+        count: usize,
+        /// The time they took, s.
+        window: f64,
+    },
+    /// It fired `count` times in a row without changing anything (its actions set values that
+    /// were set already): each time its condition was re-armed by round-off, not by the motion.
+    Idle {
+        /// The firings counted.
+        count: usize,
+    },
+    /// Its comparison stays exactly on the switch (both sides equal, so round-off alone would
+    /// decide it) right after an event.
+    OnSwitch,
+}
+
+impl Chatter {
+    fn describe(&self) -> String {
+        match self {
+            Chatter::Switches { count, window } => format!(
+                "it switched {count} times within {window:e} s, faster than the integrator can \
+                 follow (a sliding mode, or a condition that round-off keeps re-arming)"
+            ),
+            Chatter::Idle { count } => format!(
+                "it fired {count} times in a row without changing anything (its actions set \
+                 values that were set already), each time re-armed by round-off"
+            ),
+            Chatter::OnSwitch => "after the event its comparison stays exactly on the switch \
+                                  (both sides equal), so round-off alone would decide it"
+                .into(),
+        }
+    }
+}
+
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
 pub enum SimError {
@@ -49,26 +88,24 @@ pub enum SimError {
     /// (see `sim::watch::ChatterWatch`): a sliding mode of an `if`, or an event that its own
     /// actions, or round-off, keep re-arming.
     #[error(
-        "{what} of `{model}`{} chatters: it switched {count} times within {window:e} s up to \
-         t = {t} s; the integrator cannot follow a switch that fast (a sliding mode, or a \
-         condition that round-off keeps re-arming) -- give the switch a state of its own (a \
-         Boolean discrete variable set by events, so that it switches once), or make the \
+        "{}{what} of `{model}` chatters at t = {t} s: {} -- give the switch a state of its \
+         own (a Boolean discrete variable set by events, so that it switches once), or make the \
          condition robust to round-off",
-        loc.as_ref().map(|l| format!(" ({l})")).unwrap_or_default()
+        loc.as_ref().map(|l| format!("{l}: ")).unwrap_or_default(),
+        how.describe()
     )]
     Chattering {
         /// Model name.
         model: String,
-        /// The event (`event `name` (when `...`)`) or condition (`condition `x < 0``).
+        /// The event (`event `name` (when `...`)`) or condition (`condition `x < 0` in
+        /// equation ...`).
         what: String,
         /// Where it is written, when known.
         loc: Option<Location>,
         /// When it was detected, s.
         t: f64,
-        /// The switches counted.
-        count: usize,
-        /// The time they took, s.
-        window: f64,
+        /// What was seen.
+        how: Chatter,
     },
     /// The event iteration at one instant did not settle: assignments keep making conditions
     /// true.

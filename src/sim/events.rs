@@ -32,7 +32,7 @@
 use fairway_solver::{SolverError, Stats};
 
 use super::adapter::{ConditionTable, Integrator};
-use super::error::SimError;
+use super::error::{Chatter, SimError};
 use super::model::CompiledModel;
 use super::options::SimOptions;
 use super::result::EventRecord;
@@ -48,6 +48,9 @@ pub(super) const MAX_LOGGED_EVENTS: usize = 1_000_000;
 /// `when` conditions reading more continuous conditions than this are not masked (the watch
 /// plan enumerates the combinations of the others).
 const MAX_PLANNED_RELATIONS: usize = 6;
+/// Firings in a row of an event whose actions change nothing (the values it sets are set
+/// already) that make it chattering: such an event is re-armed by round-off, not by the motion.
+const IDLE_FIRINGS: usize = 10;
 /// Switches settled by probe steps at one instant before the handler gives the decision to the
 /// chattering watch (a bound on the loop, not a tolerance).
 const MAX_SETTLE_ROUNDS: usize = 4 * super::watch::CHATTER_SWITCHES;
@@ -114,6 +117,11 @@ pub(super) struct EventHandler<'m> {
     zeno: ZenoWatch,
     chatter_events: ChatterWatch,
     chatter_conditions: ChatterWatch,
+    /// Per event: firings in a row whose actions changed nothing.
+    idle_firings: Vec<usize>,
+    /// Per event: whether it fired in the current instant (the watches count one firing per
+    /// instant; the event iteration has its own bound).
+    fired_now: Vec<bool>,
     watch: Vec<Watch>,
     /// Statistics of the integrator segments before the last restart.
     total: Stats,
@@ -157,6 +165,8 @@ impl<'m> EventHandler<'m> {
             zeno: ZenoWatch::new(n_events, span),
             chatter_events: ChatterWatch::new(n_events, span),
             chatter_conditions: ChatterWatch::new(conds.n_continuous, span),
+            idle_firings: vec![0; n_events],
+            fired_now: vec![false; n_events],
             watch: vec![BOTH; conds.n_continuous],
             total: Stats::default(),
             yp: vec![0.0; model.slots().len()],
@@ -245,6 +255,12 @@ impl<'m> EventHandler<'m> {
         let n_cont = self.conds.n_continuous;
         integ.derivative(&mut self.yp);
         integ.conditions(&self.yp, &mut self.direct);
+        integ.roots(&self.yp, &mut self.roots);
+        // A reported crossing whose function is exactly zero here: SUNDIALS refuses to go on
+        // from a root at which a root function stays zero, so restart (a zero at the start
+        // point is one it watches until it leaves zero).
+        let off = self.conds.n_user_roots;
+        let on_zero = (0..n_cont).any(|c| crossed[c] != 0 && self.roots[off + c] == 0.0);
         let held = integ.inputs().modes.clone();
         let mut pre = held.clone();
         let mut now = held.clone();
@@ -258,6 +274,7 @@ impl<'m> EventHandler<'m> {
             }
         }
         self.set_pre_values(integ);
+        self.fired_now.fill(false);
         integ.inputs().modes.copy_from_slice(&pre);
         let mut before = self.when_values(integ);
         integ.inputs().modes.copy_from_slice(&now);
@@ -298,7 +315,8 @@ impl<'m> EventHandler<'m> {
             self.switched(c, t)?;
         }
         // A model-read condition that switched changes the equations: restart on the new branch.
-        if !restarted && (0..n_cont).any(|c| now[c] != held[c] && self.conds.read_by_model[c]) {
+        let switched = (0..n_cont).any(|c| now[c] != held[c] && self.conds.read_by_model[c]);
+        if !restarted && (switched || on_zero) {
             self.restart(integ, t, t_next)?;
             restarted = true;
         }
@@ -325,10 +343,14 @@ impl<'m> EventHandler<'m> {
         let mut y = integ.state().to_vec();
         let mut stop = false;
         let mut assigned = Vec::new();
+        let mut jumped = false;
         for &i in fired {
             let (_, name, ev) = model.events().iter().nth(i).expect("event index in range");
+            let first = !self.fired_now[i];
             self.log(i, name, &ev.text, &ev.loc, t)?;
+            let mut effect = false;
             for &(slot, v) in &ev.reinit {
+                effect |= y[slot.index()] != self.values[v];
                 y[slot.index()] = self.values[v];
             }
             for &(d, v) in &ev.assign {
@@ -337,17 +359,19 @@ impl<'m> EventHandler<'m> {
                     DiscreteKind::Integer => self.values[v].round(),
                     DiscreteKind::Real => self.values[v],
                 };
-                assigned.push((n_params + d.index(), value));
+                let k = n_params + d.index();
+                effect |= integ.inputs().p[k] != value;
+                assigned.push((k, value));
             }
             if ev.stop {
                 stop = true;
                 self.stopped_by.get_or_insert_with(|| name.to_string());
             }
+            jumped |= effect;
+            if first {
+                self.idle(i, effect, t)?;
+            }
         }
-        let jumped = !assigned.is_empty()
-            || fired
-                .iter()
-                .any(|&i| !model.events().items()[i].reinit.is_empty());
         if !jumped {
             return Ok((stop, false));
         }
@@ -390,6 +414,9 @@ impl<'m> EventHandler<'m> {
             t,
             name: name.to_string(),
         });
+        if std::mem::replace(&mut self.fired_now[i], true) {
+            return Ok(());
+        }
         if let Some((interval, count)) = self.zeno.fired(i, t) {
             let event = name.to_string();
             return Err(sim_error(move |model| SimError::Zeno {
@@ -402,17 +429,30 @@ impl<'m> EventHandler<'m> {
         }
         if let Some((count, window)) = self.chatter_events.switched(i, t) {
             let what = format!("event `{name}` (when `{text}`)");
-            let loc = Some(loc.clone());
-            return Err(sim_error(move |model| SimError::Chattering {
-                model,
-                what,
-                loc,
-                t,
-                count,
-                window,
-            }));
+            let how = Chatter::Switches { count, window };
+            return Err(chattering(what, Some(loc.clone()), t, how));
         }
         Ok(())
+    }
+
+    /// Counts the firings of event `i` in a row whose actions changed nothing (`!effect`); an
+    /// event with actions that keeps firing to no effect is re-armed by round-off.
+    fn idle(&mut self, i: usize, effect: bool, t: f64) -> Result<(), LoopError> {
+        let ev = &self.model.events().items()[i];
+        let has_actions = !(ev.reinit.is_empty() && ev.assign.is_empty());
+        let count = &mut self.idle_firings[i];
+        *count = if effect || !has_actions {
+            0
+        } else {
+            *count + 1
+        };
+        if *count < IDLE_FIRINGS {
+            return Ok(());
+        }
+        let name = self.model.events().names().as_slice()[i].clone();
+        let what = format!("event `{name}` (when `{}`)", ev.text);
+        let how = Chatter::Idle { count: *count };
+        Err(chattering(what, Some(ev.loc.clone()), t, how))
     }
 
     /// Hands a switch of continuous condition `c` at `t` to the chattering watch.
@@ -421,14 +461,32 @@ impl<'m> EventHandler<'m> {
             return Ok(());
         };
         let (what, loc) = self.model.describe_condition(&self.conds, c);
-        Err(sim_error(move |model| SimError::Chattering {
-            model,
+        Err(chattering(
             what,
             loc,
             t,
-            count,
-            window,
-        }))
+            Chatter::Switches { count, window },
+        ))
+    }
+
+    /// The error for continuous condition `c`, which stays exactly on its switch at `t`: named
+    /// as the first event reading it, if only events read it.
+    fn on_switch(&self, c: usize, t: f64) -> LoopError {
+        let events = self.model.events();
+        let reader = (!self.conds.read_by_model[c])
+            .then(|| self.event_relations.iter().position(|r| r.contains(&c)))
+            .flatten();
+        match reader {
+            Some(i) => {
+                let (_, name, ev) = events.iter().nth(i).expect("event index in range");
+                let what = format!("event `{name}` (when `{}`)", ev.text);
+                chattering(what, Some(ev.loc.clone()), t, Chatter::OnSwitch)
+            }
+            None => {
+                let (what, loc) = self.model.describe_condition(&self.conds, c);
+                chattering(what, loc, t, Chatter::OnSwitch)
+            }
+        }
     }
 
     /// Sets the `pre()` values to the values at the current point (the left limit of the
@@ -610,7 +668,15 @@ impl<'m> EventHandler<'m> {
             return Ok(None);
         }
         let (t0, y0) = (integ.time(), integ.state().to_vec());
-        integ.step(t_next)?;
+        if let Err(e) = integ.step(t_next) {
+            // SUNDIALS refuses a root function that stays exactly zero just after the start
+            // point: the comparison is degenerate there, and round-off alone would decide it.
+            let on_zero = doubtful.iter().find(|&&c| self.roots[off + c] == 0.0);
+            return Err(match on_zero {
+                Some(&c) if !initial => self.on_switch(c, t0),
+                _ => e.into(),
+            });
+        }
         integ.derivative(&mut self.yp);
         integ.roots(&self.yp, &mut self.roots);
         integ.conditions(&self.yp, &mut self.direct);
@@ -660,6 +726,16 @@ fn true_direction(cmp: CmpOp) -> i32 {
 
 fn sim_error(make: impl FnOnce(String) -> SimError + 'static) -> LoopError {
     LoopError::Sim(Box::new(make))
+}
+
+fn chattering(what: String, loc: Option<Location>, t: f64, how: Chatter) -> LoopError {
+    sim_error(move |model| SimError::Chattering {
+        model,
+        what,
+        loc,
+        t,
+        how,
+    })
 }
 
 fn add_stats(total: &mut Stats, s: &Stats) {

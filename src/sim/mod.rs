@@ -13,7 +13,7 @@ pub mod run;
 mod watch;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
-pub use error::SimError;
+pub use error::{Chatter, SimError};
 pub use model::{CompiledModel, EventInfo};
 pub use options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
 pub use params::{ParamSet, ParamSetError};

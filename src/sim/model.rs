@@ -9,7 +9,9 @@
 //! [`ParamSet`].
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
-use crate::expr::ExprId;
+use std::collections::HashMap;
+
+use crate::expr::{display, CmpOp, ExprId, Symbol};
 use crate::model::{DiscreteKind, Location};
 use crate::reduce::{
     DiscreteId, EventId, FlatVarId, Names, ParamId, ParamTable, PreSource, ReducedSystem, SlotId,
@@ -36,6 +38,74 @@ pub struct EventInfo {
     pub loc: Location,
 }
 
+/// A continuous condition as messages name it.
+#[derive(Clone, Debug)]
+struct ConditionName {
+    /// `condition `x < 0` in equation `der(x) = ...``.
+    what: String,
+    /// Where the equation or event is written.
+    loc: Option<Location>,
+}
+
+/// Names the continuous conditions of both evaluators: their text in the model's names, and the
+/// equation or event they are written in (the reduction relabels the flat comparisons the same
+/// way as the equations, so the sides match).
+fn name_conditions(
+    sys: &ReducedSystem,
+    dae: &CompiledDae,
+    ode: Option<&CompiledOde>,
+) -> HashMap<(CmpOp, ExprId, ExprId), ConditionName> {
+    let (n_params, n_discrete) = (sys.params().len(), sys.discrete().len());
+    let name = |s: Symbol| -> String {
+        match s {
+            Symbol::Time => "time".into(),
+            Symbol::Var(i) | Symbol::Der(i) => sys.slots().as_slice()[i as usize].clone(),
+            Symbol::Param(k) if (k as usize) < n_params => {
+                sys.params().names().as_slice()[k as usize].clone()
+            }
+            Symbol::Param(k) if (k as usize) < n_params + n_discrete => {
+                sys.discrete()[k as usize - n_params].name.clone()
+            }
+            Symbol::Param(k) => match sys.pre().get(k as usize - n_params - n_discrete) {
+                Some(PreSource::Discrete(d)) => format!("pre({})", sys.discrete()[d.index()].name),
+                Some(PreSource::Var(v)) => format!("pre({})", sys.vars().name(*v)),
+                None => format!("p[{k}]"),
+            },
+            Symbol::Disc(j) => format!("d[{j}]"),
+        }
+    };
+    let mut out = HashMap::new();
+    let conditions = (0..dae.n_crossing_roots()).map(|k| dae.condition(k)).chain(
+        ode.into_iter()
+            .flat_map(|o| (0..o.n_crossing_roots()).map(|k| o.condition(k))),
+    );
+    for key @ (cmp, lhs, rhs) in conditions {
+        let arena = sys.arena();
+        let text = format!(
+            "{} {} {}",
+            display::to_text(arena, lhs, &name),
+            cmp.symbol(),
+            display::to_text(arena, rhs, &name)
+        );
+        let origin = sys
+            .relations()
+            .iter()
+            .find(|r| (r.cmp, r.lhs.id(), r.rhs.id()) == key);
+        let named = match origin {
+            Some(r) => ConditionName {
+                what: format!("condition `{text}` in {}", r.text),
+                loc: Some(r.loc.clone()),
+            },
+            None => ConditionName {
+                what: format!("condition `{text}`"),
+                loc: None,
+            },
+        };
+        out.entry(key).or_insert(named);
+    }
+    out
+}
+
 /// A discrete variable as the simulator needs it.
 #[derive(Clone, Debug)]
 pub struct DiscreteInfo {
@@ -60,6 +130,8 @@ pub struct CompiledModel {
     events: Table<EventId, EventInfo>,
     discrete: Vec<DiscreteInfo>,
     pre: Vec<PreSource>,
+    /// The continuous conditions of both evaluators, by `(cmp, lhs, rhs)`, named for messages.
+    condition_names: HashMap<(CmpOp, ExprId, ExprId), ConditionName>,
     report: StructureReport,
     /// Parameter defaults and start values, compiled (evaluated once per simulation).
     programs: ParamPrograms,
@@ -137,6 +209,7 @@ impl CompiledModel {
             None => None,
         };
         debug_assert!(n_vars == dae.n_outputs());
+        let condition_names = name_conditions(&sys, &dae, ode.as_ref());
         // Start values: the slots', then the discrete variables'.
         let mut starts = ids(sys.starts());
         starts.extend(sys.discrete().iter().map(|d| d.start.id()));
@@ -153,6 +226,7 @@ impl CompiledModel {
             events,
             discrete,
             pre,
+            condition_names,
             report: t.report,
             programs,
         })
@@ -269,8 +343,14 @@ impl CompiledModel {
         conds: &super::adapter::ConditionTable,
         c: usize,
     ) -> (String, Option<Location>) {
-        let op = conds.ops.get(c).map_or("?", |o| o.symbol());
-        (format!("condition #{c} (a comparison `{op}`)"), None)
+        match conds
+            .conditions
+            .get(c)
+            .and_then(|k| self.condition_names.get(k))
+        {
+            Some(n) => (n.what.clone(), n.loc.clone()),
+            None => (format!("event condition #{c}"), None),
+        }
     }
 
     /// The compiled parameter programs (for [`ParamSet::values`]).

@@ -56,7 +56,7 @@ impl ZenoWatch {
 /// often) or a switch that round-off keeps re-arming; the integrator cannot resolve either, and
 /// silently stepping over it gives a wrong answer, so the run stops with an error naming it.
 /// A periodic event must be faster than `CHATTER_SWITCHES / (CHATTER_SPAN * span)` to trip it
-/// (a million per simulated span at the defaults); Zeno accumulation is caught first by
+/// (200,000 per simulated span at the defaults); Zeno accumulation is caught first by
 /// [`ZenoWatch`], whose intervals shrink.
 pub(super) struct ChatterWatch {
     /// Per watched item: the times of its last switches (at most `CHATTER_SWITCHES`).
@@ -67,7 +67,7 @@ pub(super) struct ChatterWatch {
 /// Switches of one event or condition that make chattering, if they fall within the window.
 pub(super) const CHATTER_SWITCHES: usize = 20;
 /// The window, as a fraction of the simulated span.
-pub(super) const CHATTER_SPAN: f64 = 2e-5;
+pub(super) const CHATTER_SPAN: f64 = 1e-4;
 
 impl ChatterWatch {
     pub(super) fn new(n: usize, span: f64) -> Self {
