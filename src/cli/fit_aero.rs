@@ -16,7 +16,8 @@ use fairway::golf::flight::{AeroModel, Air, FlightModel, Launch};
 use fairway::sim::ParamSet;
 use serde_json::{json, Value};
 
-use super::{emit, outln, stop_reason, Failure};
+use super::progress::Progress;
+use super::{emit, interrupt, outln, stop_reason, Failure};
 
 /// The data file shipped with the project, also built into the binary so the command works
 /// from any directory.
@@ -45,7 +46,8 @@ pub struct FitAeroArgs {
     /// Objective evaluations of the global (CRS2-LM) pass; 0 skips it.
     #[arg(long, default_value_t = FitSettings::default().global_evals)]
     global_evals: u32,
-    /// Objective evaluations of the local (BOBYQA) polish.
+    /// Objective evaluations of the local (BOBYQA) polish; 0 skips it (not both budgets 0:
+    /// use --no-fit).
     #[arg(long, default_value_t = FitSettings::default().local_evals)]
     local_evals: u32,
     /// Seed of the global pass.
@@ -70,6 +72,14 @@ struct Row {
 
 /// Runs `fairway fit-aero`.
 pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
+    let _stop_on_ctrl_c = interrupt::Cooperative::begin();
+    super::validate::budgets(
+        &[
+            ("--global-evals", a.global_evals),
+            ("--local-evals", a.local_evals),
+        ],
+        a.no_fit,
+    )?;
     let shots = read_data(a.data.as_deref())?;
     let mut settings = FitSettings {
         global_evals: a.global_evals,
@@ -91,7 +101,11 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
             } else {
                 calibrate::SMITS_SMITH_START
             };
-            cal.fit(&settings.clamp(&start), &settings)?
+            let budget = 1 + u64::from(a.global_evals) + u64::from(a.local_evals);
+            let mut progress = Progress::new("fit-aero", budget, interrupt::requested);
+            let f = cal.fit_controlled(&settings.clamp(&start), &settings, |e| progress.observe(e));
+            progress.finish();
+            f?
         })
     };
     let mut rows = Vec::new();
@@ -120,7 +134,19 @@ pub fn run(a: &FitAeroArgs) -> Result<(), Failure> {
     } else {
         text_report(&committed, fit.as_ref(), &rows, &settings)
     };
-    emit(&text)
+    emit(&text)?;
+    match &fit {
+        Some(f) if f.search.interrupted() => Err(interrupted(f.search.evaluations)),
+        _ => Ok(()),
+    }
+}
+
+/// The failure of a fit stopped by Ctrl-C, after its report (the best point so far) is out.
+pub(super) fn interrupted(evaluations: usize) -> Failure {
+    Failure::Run(anyhow::anyhow!(
+        "interrupted (Ctrl-C) after {evaluations} evaluations: the report above is the best \
+         point found so far"
+    ))
 }
 
 /// Reads the data file (or the built-in copy); errors name the file and line.

@@ -13,7 +13,9 @@ use fairway::golf::swing_calibrate::{
 };
 use serde_json::{json, Value};
 
-use super::{emit, outln, stop_reason, Failure};
+use super::fit_aero::interrupted;
+use super::progress::Progress;
+use super::{emit, interrupt, outln, stop_reason, Failure};
 
 /// Arguments of `fairway fit-swing`.
 #[derive(Debug, Args)]
@@ -21,10 +23,11 @@ pub struct FitSwingArgs {
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
-    /// Swings the BOBYQA polish may simulate (each about 0.7 s in a release build).
+    /// Swings the BOBYQA polish may simulate (each about 0.7 s in a release build); 0 skips the
+    /// polish (not both budgets 0: use --no-fit).
     #[arg(long, default_value_t = FitSettings::default().local_evals)]
     evals: u32,
-    /// Swings of an optional global CRS2-LM pass before the polish (default none).
+    /// Swings of an optional global CRS2-LM pass before the polish (default 0: none).
     #[arg(long, default_value_t = FitSettings::default().global_evals)]
     global_evals: u32,
     /// Do not fit: only score the values committed in models/golf/golfer.toml.
@@ -38,6 +41,11 @@ pub struct FitSwingArgs {
 
 /// Runs `fairway fit-swing`.
 pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
+    let _stop_on_ctrl_c = interrupt::Cooperative::begin();
+    super::validate::budgets(
+        &[("--evals", a.evals), ("--global-evals", a.global_evals)],
+        a.no_fit,
+    )?;
     let settings = FitSettings {
         local_evals: a.evals,
         global_evals: a.global_evals,
@@ -54,7 +62,11 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
         } else {
             cal::PRE_CALIBRATION_START
         };
-        let f = calibration.fit(&cal::clamp(&start), &settings)?;
+        let budget = 1 + u64::from(a.evals) + u64::from(a.global_evals);
+        let mut progress = Progress::new("fit-swing", budget, interrupt::requested);
+        let f = calibration.fit_controlled(&cal::clamp(&start), &settings, |e| progress.observe(e));
+        progress.finish();
+        let f = f?;
         let after = calibration.evaluate(&f.values)?;
         Some((f, after))
     };
@@ -64,7 +76,11 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
     } else {
         text_report(&committed, &before, fit.as_ref(), &settings)
     };
-    emit(&text)
+    emit(&text)?;
+    match &fit {
+        Some((f, _)) if f.search.interrupted() => Err(interrupted(f.search.evaluations)),
+        _ => Ok(()),
+    }
 }
 
 /// A value in the unit the docs use (degrees for the spine tilt, ms for τ_act, mm for heights).

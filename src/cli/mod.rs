@@ -5,9 +5,13 @@ mod check;
 mod fit_aero;
 mod fit_swing;
 mod flight;
+pub mod interrupt;
 mod output;
+mod progress;
+mod recording;
 mod simulate;
 mod swing;
+mod validate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -111,6 +115,7 @@ pub fn stop_reason(r: StopReason) -> &'static str {
         StopReason::RoundoffLimited => "RoundoffLimited",
         StopReason::ForcedStop => "ForcedStop",
         StopReason::Failure => "Failure",
+        StopReason::Interrupted => "Interrupted",
     }
 }
 
@@ -140,6 +145,9 @@ fn redeclarations(args: &[String]) -> Result<Vec<fairway::flatten::Redeclare>, F
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = interrupt::install() {
+        eprintln!("warning: {e:#}");
+    }
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),

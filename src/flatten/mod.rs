@@ -19,7 +19,8 @@ use crate::model::{DiscreteKind, Library, Location};
 use crate::units::Dimension;
 
 pub use error::FlattenError;
-pub use instantiate::Redeclare;
+pub use expand::MAX_EXTENDS_DEPTH;
+pub use instantiate::{Redeclare, MAX_INSTANCE_DEPTH};
 
 /// Whether a variable belongs to a connector, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,6 +52,8 @@ pub struct FlatVar {
     pub role: VarRole,
     /// Where it is declared.
     pub loc: Location,
+    /// Declared `output = true` (recorded by default with the states).
+    pub output: bool,
 }
 
 /// A parameter of the flat model.

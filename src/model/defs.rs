@@ -122,6 +122,8 @@ pub struct VarDecl {
     pub description: String,
     /// Where it is declared.
     pub loc: Location,
+    /// Whether it is a declared output (`output = true`): recorded by default with the states.
+    pub output: bool,
 }
 
 /// A connector type: potential variables (equal across a connection) and flow variables (sum to
@@ -294,6 +296,7 @@ impl ComponentDef {
             fixed: None,
             description: description.to_string(),
             loc: Location::builtin(&self.name),
+            output: false,
         });
         self
     }
@@ -383,6 +386,7 @@ impl ConnectorDef {
             fixed: None,
             description: String::new(),
             loc: Location::builtin(&self.name),
+            output: false,
         }
     }
 

@@ -227,6 +227,10 @@ pub(super) fn lay_out(mut a: Aliased, c: Causal) -> Result<ReducedSystem, Reduce
                 .chain(flat.discrete.iter().map(|d| d.name.clone()))
                 .collect(),
         ),
+        outputs: (0..flat.vars.len())
+            .filter(|&i| flat.vars[i].output)
+            .map(FlatVarId::from_index)
+            .collect(),
         var_values,
         params,
         param_values: flat.params.iter().map(|p| SlotExpr::new(p.value)).collect(),

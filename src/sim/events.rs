@@ -35,6 +35,7 @@ use super::adapter::{ConditionTable, Integrator};
 use super::error::{Chatter, SimError};
 use super::model::CompiledModel;
 use super::options::SimOptions;
+use super::record::Recorder;
 use super::result::EventRecord;
 use super::watch::{ChatterWatch, ZenoWatch};
 use crate::expr::CmpOp;
@@ -68,6 +69,8 @@ pub(super) enum Flow {
 pub(super) enum LoopError {
     /// The integrator failed.
     Solver(SolverError),
+    /// Recording failed (a sink error, the row limit, a non-finite value).
+    Record(SimError),
     /// A simulation error with its message complete but for the model name.
     Sim(Box<dyn FnOnce(String) -> SimError>),
 }
@@ -78,9 +81,16 @@ impl From<SolverError> for LoopError {
     }
 }
 
+impl From<SimError> for LoopError {
+    fn from(e: SimError) -> Self {
+        LoopError::Record(e)
+    }
+}
+
 impl LoopError {
     pub(super) fn into_sim_error(self, model: &CompiledModel) -> SimError {
         match self {
+            LoopError::Record(e) => e,
             LoopError::Solver(source) => SimError::Solver {
                 model: model.name().to_string(),
                 source,
@@ -191,30 +201,22 @@ impl<'m> EventHandler<'m> {
         Ok(())
     }
 
-    /// Handles a root at `t` (`which`: SUNDIALS' root information). `next` indexes `times`, the
-    /// remaining output times; it is moved past the event. `record` records the state after a
-    /// restart (the loop recorded the one before).
+    /// Handles a root at `t` (`which`: SUNDIALS' root information); `next` is the next output
+    /// time after `t` (`None`: `t` ends the run). Tells `rec` about the events and records the
+    /// state after a restart (the loop recorded the one before).
     pub(super) fn on_root(
         &mut self,
         integ: &mut dyn Integrator,
         t: f64,
         which: &[i32],
-        times: &[f64],
-        next: &mut usize,
-        record: &mut dyn FnMut(&mut dyn Integrator),
+        next: Option<f64>,
+        rec: &mut Recorder<'_>,
     ) -> Result<Flow, LoopError> {
-        // Output times the event landed on are covered by its own rows, and the integrator must
-        // restart towards a later time (IDA's calc_ic and CVODE's stop time both refuse the
-        // current one).
-        while *next < times.len() && times[*next] <= t {
-            *next += 1;
-        }
-        let last = *next == times.len();
-        let t_next = if last {
-            t + self.span * 1e-9
-        } else {
-            times[*next]
-        };
+        // The integrator must restart towards a later time (IDA's calc_ic and CVODE's stop time
+        // both refuse the current one).
+        let last = next.is_none();
+        let t_next = next.unwrap_or(t + self.span * 1e-9);
+        let logged = self.events.len();
         let n_cont = self.conds.n_continuous;
         let mut crossed: Vec<i32> = (0..n_cont)
             .map(|c| which.get(self.conds.n_user_roots + c).copied().unwrap_or(0))
@@ -233,8 +235,11 @@ impl<'m> EventHandler<'m> {
                 None => break,
             }
         }
+        for e in &self.events[logged..] {
+            rec.event(e)?;
+        }
         if restarted {
-            record(integ);
+            rec.record(integ)?;
         }
         Ok(if stop || last {
             Flow::Stop

@@ -18,6 +18,7 @@ use crate::reduce::{
     StructureReport, Table,
 };
 
+use super::options::{OptionsError, VarSelection};
 use super::params::ParamSet;
 
 /// An event (a `when` clause) as the simulator needs it (its name is in
@@ -126,6 +127,7 @@ pub struct CompiledModel {
     slots: Names<SlotId>,
     n_states: usize,
     vars: Names<FlatVarId>,
+    outputs: Vec<FlatVarId>,
     params: ParamTable,
     events: Table<EventId, EventInfo>,
     discrete: Vec<DiscreteInfo>,
@@ -222,6 +224,7 @@ impl CompiledModel {
             slots: t.slots,
             n_states: t.n_states,
             vars: t.vars,
+            outputs: t.outputs,
             params: t.params,
             events,
             discrete,
@@ -266,6 +269,60 @@ impl CompiledModel {
     /// Number of recorded variables.
     pub fn n_vars(&self) -> usize {
         self.vars.len()
+    }
+
+    /// The variables declared `output = true`, in declaration order.
+    pub fn declared_outputs(&self) -> &[FlatVarId] {
+        &self.outputs
+    }
+
+    /// The variables a selection records, in the model's order (patterns) or as given (ids).
+    pub fn select_vars(&self, sel: &VarSelection) -> Result<Vec<FlatVarId>, OptionsError> {
+        match sel {
+            VarSelection::All => Ok(self.vars.ids().collect()),
+            VarSelection::Ids(ids) => Ok(ids.clone()),
+            VarSelection::StatesAndOutputs => {
+                let mut ids: Vec<FlatVarId> = (0..self.n_states)
+                    .filter_map(|i| self.vars.get(&self.slots.as_slice()[i]))
+                    .collect();
+                ids.extend(
+                    self.outputs
+                        .iter()
+                        .filter(|v| !ids.contains(v))
+                        .collect::<Vec<_>>(),
+                );
+                // The discrete variables (recorded after the flat variables) are part of the
+                // model's state too: a mode, a counter.
+                let first_discrete = self.vars.len() - self.discrete.len();
+                ids.extend(self.vars.ids().skip(first_discrete));
+                Ok(ids)
+            }
+            VarSelection::Patterns(patterns) => {
+                let mut keep = vec![false; self.vars.len()];
+                for text in patterns {
+                    let pattern =
+                        glob::Pattern::new(text).map_err(|e| OptionsError::BadPattern {
+                            pattern: text.clone(),
+                            message: e.msg.to_string(),
+                        })?;
+                    let mut hit = false;
+                    for (k, name) in self.vars.as_slice().iter().enumerate() {
+                        if pattern.matches(name) {
+                            keep[k] = true;
+                            hit = true;
+                        }
+                    }
+                    if !hit {
+                        return Err(OptionsError::NoMatch {
+                            pattern: text.clone(),
+                            model: self.name.clone(),
+                            similar: self.vars.as_slice().iter().take(5).cloned().collect(),
+                        });
+                    }
+                }
+                Ok(self.vars.ids().filter(|v| keep[v.index()]).collect())
+            }
+        }
     }
 
     /// A recorded variable by its dotted name.

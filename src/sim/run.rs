@@ -9,18 +9,41 @@ use super::adapter::{Adapter, DaeAdapter, Integrator};
 use super::error::SimError;
 use super::events::{EventHandler, Flow, LoopError};
 use super::model::CompiledModel;
-use super::options::{OptionsError, OutputTimes, SimOptions, SolverChoice};
+use super::options::{OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice};
+use super::record::{MemorySink, Recorder, RunSummary, Sink};
 use super::result::SimResult;
 use crate::eval::Compiled;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`] and
-/// [`ParamSet`](super::ParamSet)).
+/// [`ParamSet`](super::ParamSet)), keeping the recorded rows in memory.
 pub fn simulate(
     model: &CompiledModel,
     p: &[f64],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    let mut sink = MemorySink::default();
+    let run = simulate_into(model, p, opts, &mut sink)?;
+    Ok(SimResult {
+        names: sink.names,
+        times: sink.times,
+        rows: sink.rows,
+        events: run.events,
+        stats: run.stats,
+        solver: run.solver,
+        stopped_by: run.stopped_by,
+    })
+}
+
+/// Simulates `model` with parameter vector `p`, handing each recorded row to `sink` as the
+/// integration goes (nothing grows with the number of rows but what the sink keeps).
+pub fn simulate_into(
+    model: &CompiledModel,
+    p: &[f64],
+    opts: &SimOptions,
+    sink: &mut dyn Sink,
+) -> Result<RunSummary, SimError> {
     validate(model, p, opts)?;
+    let mut rec = Recorder::new(model, opts, sink)?;
     let y0 = model.start_values(p);
     // The evaluators' parameters: the model's, then the discrete values (`sim::events`).
     let p = &model.evaluator_parameters(p);
@@ -32,8 +55,8 @@ pub fn simulate(
             });
         }
     }
-    let times = output_times(opts);
-    let first_out = times.first().copied().unwrap_or(opts.t_end);
+    let times = OutputSchedule::new(opts);
+    let first_out = times.current().unwrap_or(opts.t_end);
     let solver_err = |source: SolverError| SimError::Solver {
         model: model.name().to_string(),
         source,
@@ -55,7 +78,7 @@ pub fn simulate(
             let o = integrator_options(model.dae(), opts, tol);
             let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
             initialise_ida(model, &mut ida, opts, first_out).map_err(solver_err)?;
-            run_loop(model, &mut ida, opts, &times, "ida")
+            run_loop(model, &mut ida, opts, times, &mut rec, "ida")
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = model.ode() else {
@@ -69,10 +92,12 @@ pub fn simulate(
             let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
             let o = CvodeOptions::from_ida(method, integrator_options(ode, opts, tol));
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
-            run_loop(model, &mut cv, opts, &times, name)
+            run_loop(model, &mut cv, opts, times, &mut rec, name)
         }
     };
-    run.map_err(|e| e.into_sim_error(model))
+    let mut run = run.map_err(|e| e.into_sim_error(model))?;
+    (run.final_values, run.t_final, run.rows) = rec.finish()?;
+    Ok(run)
 }
 
 /// The settings both integrators get from the simulation options (CVODE adds its method): the
@@ -154,6 +179,14 @@ fn validate(model: &CompiledModel, p: &[f64], o: &SimOptions) -> Result<(), SimE
         }
         _ => {}
     }
+    let rows = o.output_rows();
+    if rows > o.max_rows as f64 {
+        return Err(OptionsError::TooManyRows {
+            rows,
+            limit: o.max_rows,
+        }
+        .into());
+    }
     Ok(())
 }
 
@@ -184,78 +217,43 @@ fn absolute_tolerances(model: &CompiledModel, o: &SimOptions) -> Result<Atol, Si
     Ok(Atol::Vector(v))
 }
 
-/// Output times strictly after the start, up to and including the stop time.
-fn output_times(o: &SimOptions) -> Vec<f64> {
-    let mut ts: Vec<f64> = match &o.output {
-        OutputTimes::Interval(dt) => {
-            let n = ((o.t_end - o.t_start) / dt).floor() as usize;
-            (1..=n).map(|k| o.t_start + k as f64 * dt).collect()
-        }
-        OutputTimes::Times(ts) => ts.clone(),
-    };
-    ts.retain(|&t| t > o.t_start && t < o.t_end);
-    ts.push(o.t_end);
-    ts.dedup();
-    ts
-}
-
-struct Recorder {
-    n_vars: usize,
-    outputs: Vec<f64>,
-    yp: Vec<f64>,
-    times: Vec<f64>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Recorder {
-    fn record(&mut self, integ: &mut dyn Integrator) {
-        integ.derivative(&mut self.yp);
-        integ.outputs(&self.yp, &mut self.outputs);
-        self.times.push(integ.time());
-        self.rows.push(self.outputs[..self.n_vars].to_vec());
-    }
-}
-
+/// Integrates from output time to output time, recording into `rec`; the summary's final
+/// values and row count are filled in by the caller ([`Recorder::finish`]).
 fn run_loop(
     model: &CompiledModel,
     integ: &mut dyn Integrator,
     opts: &SimOptions,
-    times: &[f64],
+    mut times: OutputSchedule,
+    rec: &mut Recorder<'_>,
     solver: &'static str,
-) -> Result<SimResult, LoopError> {
-    let n_y = model.slots().len();
-    let mut rec = Recorder {
-        n_vars: model.n_vars(),
-        outputs: vec![0.0; model.dae().n_outputs()],
-        yp: vec![0.0; n_y],
-        times: Vec::with_capacity(times.len() + 1),
-        rows: Vec::with_capacity(times.len() + 1),
-    };
+) -> Result<RunSummary, LoopError> {
+    let first_out = times.current().unwrap_or(opts.t_end);
     let mut handler = EventHandler::new(model, opts, integ);
-    handler.start(integ, times[0])?;
-    rec.record(integ);
-    let mut next = 0;
-    while next < times.len() {
-        match integ.advance(times[next])? {
+    handler.start(integ, first_out)?;
+    rec.begin()?;
+    rec.record(integ)?;
+    while let Some(next) = times.current() {
+        match integ.advance(next)? {
             StepOutcome::Reached { .. } | StepOutcome::StopTime { .. } => {
-                rec.record(integ);
-                next += 1;
+                rec.record(integ)?;
+                times.advance();
             }
             StepOutcome::Root { t, which } => {
-                rec.record(integ);
-                let flow =
-                    handler.on_root(integ, t, &which, times, &mut next, &mut |i| rec.record(i))?;
-                if flow == Flow::Stop {
+                rec.record(integ)?;
+                // Output times the event landed on are covered by its own rows.
+                times.skip_through(t);
+                if handler.on_root(integ, t, &which, times.current(), rec)? == Flow::Stop {
                     break;
                 }
             }
         }
     }
     let (events, stopped_by, stats) = handler.finish(integ);
-    Ok(SimResult {
-        names: model.vars().as_slice().to_vec(),
-        times: rec.times,
-        rows: rec.rows,
+    Ok(RunSummary {
+        all_names: model.vars().as_slice().to_vec(),
+        final_values: Vec::new(),
+        t_final: opts.t_start,
+        rows: 0,
         events,
         stats,
         solver,
