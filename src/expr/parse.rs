@@ -1284,6 +1284,51 @@ mod tests {
     }
 
     #[test]
+    fn conditions_with_and_or_not_lower_to_single_comparisons() {
+        // x = 3, y = -2.
+        let cases = [
+            ("x > 1 and y < 0", 1.0),
+            ("x > 4 or y > 0", 0.0),
+            ("not (x > 4) and not y > 0", 1.0),
+            ("(x > 4 or true) and x > 1", 1.0),
+            ("false or x + 1 > 3.5", 1.0),
+            ("(x + 1) > 4.5", 0.0),
+            ("not not (x < 1 or y <= -2)", 1.0),
+        ];
+        for (text, want) in cases {
+            let mut a = ExprArena::new();
+            let e = parse_condition_value(text, &mut a, &mut names)
+                .unwrap_or_else(|e| panic!("{text}: {e}"));
+            let got = a.eval(e, &mut |s| match s {
+                Symbol::Var(0) => 3.0,
+                Symbol::Var(1) => -2.0,
+                _ => f64::NAN,
+            });
+            assert_eq!(got, want, "{text}");
+            // Only comparisons reach the arena: every `if` holds one.
+            let ifs = a
+                .reachable(&[e])
+                .into_iter()
+                .filter(|&i| matches!(a.node(i), Node::If { .. }))
+                .count();
+            assert!(ifs <= text.matches(['<', '>']).count(), "{text}");
+        }
+        let mut a = ExprArena::new();
+        let e = parse_condition_value("x > 1 and", &mut a, &mut names).unwrap_err();
+        assert!(
+            matches!(e.kind, ParseErrorKind::UnexpectedEnd { .. }),
+            "{e}"
+        );
+        let e = parse_condition_value("x and y > 1", &mut a, &mut names).unwrap_err();
+        assert!(matches!(e.kind, ParseErrorKind::Unresolved { .. }), "{e}");
+        let e = parse_expr("1 + true", &mut a, &mut names).unwrap_err();
+        assert!(
+            matches!(e.kind, ParseErrorKind::LogicOutsideCondition { .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn referenced_names_skip_builtins() {
         let text = "a.b * sin(c) + time + pi + der(d) + if(noevent(e < f), g, a.b)";
         let got = referenced_names(text).unwrap();
