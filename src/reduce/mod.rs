@@ -39,10 +39,15 @@ mod system;
 use crate::flatten::FlatModel;
 
 pub use error::{NamedEq, NamedVar, ReduceError};
-pub use ids::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
+pub use ids::{
+    DiscreteId, EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table,
+};
 pub use report::{BlockReport, StructureReport, Verdict, Warning};
 pub use sources::{Culprit, FailedOperation, FlatPoint, NamedValue, Problem, SourceTable};
-pub use system::{ReducedEvent, ReducedSystem, SlotExpr, SystemTables};
+pub use system::{
+    PreSource, ReducedDiscrete, ReducedEvent, ReducedRelation, ReducedSystem, SlotExpr,
+    SystemTables,
+};
 
 /// Options of the simplification.
 #[derive(Clone, Copy, Debug)]

@@ -206,6 +206,8 @@ pub struct SourceTable {
     arena: ExprArena,
     var_names: Vec<String>,
     param_names: Vec<String>,
+    /// Names of the discrete values (`Disc(j)`): the discrete variables, then the `pre()` slots.
+    disc_names: Vec<String>,
     /// Per flat variable: its representative and sign (`v = sign · rep`).
     rep: Vec<(u32, f64)>,
     /// Per flat variable: its slot when it is a representative state (where `der` is read).
@@ -224,6 +226,8 @@ pub(super) struct SourceInput<'a> {
     pub arena: &'a ExprArena,
     pub var_names: Vec<String>,
     pub param_names: Vec<String>,
+    /// Names of the discrete values (`Disc(j)`): the discrete variables, then the `pre()` slots.
+    pub disc_names: Vec<String>,
     pub rep: Vec<(u32, f64)>,
     pub state_slot: Vec<Option<SlotId>>,
     /// Per block in BLT order: its equations and unknowns.
@@ -268,6 +272,7 @@ impl SourceTable {
             arena,
             var_names: input.var_names,
             param_names: input.param_names,
+            disc_names: input.disc_names,
             rep: input.rep,
             state_slot: input.state_slot,
             equations,
@@ -283,6 +288,7 @@ impl SourceTable {
             Symbol::Var(i) => self.var_names[i as usize].clone(),
             Symbol::Der(i) => format!("der({})", self.var_names[i as usize]),
             Symbol::Param(k) => self.param_names[k as usize].clone(),
+            Symbol::Disc(j) => self.disc_names[j as usize].clone(),
             Symbol::Time => "time".into(),
         }
     }
@@ -302,6 +308,12 @@ impl SourceTable {
                     .map_or(f64::NAN, |d| sign * d)
             }
             Symbol::Param(k) => at.p.get(k as usize).copied().unwrap_or(f64::NAN),
+            // The evaluators' parameter vector holds the discrete values after the parameters.
+            Symbol::Disc(j) => {
+                at.p.get(self.param_names.len() + j as usize)
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            }
             Symbol::Time => at.t,
         }
     }

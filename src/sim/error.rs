@@ -9,7 +9,47 @@ use fairway_solver::SolverError;
 use super::adapter::Evaluation;
 use super::options::OptionsError;
 use super::record::RecordError;
+use crate::model::Location;
 use crate::reduce::{Culprit, NamedEq, NamedValue};
+
+/// How a switch was seen to chatter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Chatter {
+    /// It switched `count` times within `window` s.
+    Switches {
+        /// The switches counted.
+        count: usize,
+        /// The time they took, s.
+        window: f64,
+    },
+    /// It fired `count` times in a row without changing anything (its actions set values that
+    /// were set already): each time its condition was re-armed by round-off, not by the motion.
+    Idle {
+        /// The firings counted.
+        count: usize,
+    },
+    /// Its comparison stays exactly on the switch (both sides equal, so round-off alone would
+    /// decide it) right after an event.
+    OnSwitch,
+}
+
+impl Chatter {
+    fn describe(&self) -> String {
+        match self {
+            Chatter::Switches { count, window } => format!(
+                "it switched {count} times within {window:e} s, faster than the integrator can \
+                 follow (a sliding mode, or a condition that round-off keeps re-arming)"
+            ),
+            Chatter::Idle { count } => format!(
+                "it fired {count} times in a row without changing anything (its actions set \
+                 values that were set already), each time re-armed by round-off"
+            ),
+            Chatter::OnSwitch => "after the event its comparison stays exactly on the switch \
+                                  (both sides equal), so round-off alone would decide it"
+                .into(),
+        }
+    }
+}
 
 /// A simulation could not run to its end.
 #[derive(Debug, Error)]
@@ -117,6 +157,60 @@ pub enum SimError {
     Parameter {
         /// The parameter's value as written, with the failed operation.
         culprit: Box<Culprit>,
+    },
+    /// An event or a condition switches back and forth faster than the integrator can follow
+    /// (see `sim::watch::ChatterWatch`): a sliding mode of an `if`, or an event that its own
+    /// actions, or round-off, keep re-arming.
+    #[error(
+        "{}{what} of `{model}` chatters at t = {t} s: {} -- give the switch a state of its \
+         own (a Boolean discrete variable set by events, so that it switches once), or make the \
+         condition robust to round-off",
+        loc.as_ref().map(|l| format!("{l}: ")).unwrap_or_default(),
+        how.describe()
+    )]
+    Chattering {
+        /// Model name.
+        model: String,
+        /// The event (`event `name` (when `...`)`) or condition (`condition `x < 0` in
+        /// equation ...`).
+        what: String,
+        /// Where it is written, when known.
+        loc: Option<Location>,
+        /// When it was detected, s.
+        t: f64,
+        /// What was seen.
+        how: Chatter,
+    },
+    /// The event iteration at one instant did not settle: assignments keep making conditions
+    /// true.
+    #[error(
+        "the events of `{model}` keep firing each other at t = {t} s: after {iterations} \
+         iterations of the event iteration, these still fire: {}; their assignments form a \
+         cycle (each makes another's condition true)",
+        events.iter().map(|e| format!("`{e}`")).collect::<Vec<_>>().join(", ")
+    )]
+    EventIteration {
+        /// Model name.
+        model: String,
+        /// The instant, s.
+        t: f64,
+        /// Iterations done.
+        iterations: usize,
+        /// The conditions of the events that still fire.
+        events: Vec<String>,
+    },
+    /// More events than the event log may hold.
+    #[error(
+        "`{model}` had more than {limit} events by t = {t} s; the event log is bounded -- \
+         shorten the simulation"
+    )]
+    EventBudget {
+        /// Model name.
+        model: String,
+        /// The bound.
+        limit: usize,
+        /// When it was reached, s.
+        t: f64,
     },
     /// A start value is not finite.
     #[error("start value of `{name}` is not finite ({value}){}", Explained(.culprit.as_deref(), &[]))]

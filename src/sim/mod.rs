@@ -1,9 +1,10 @@
 //! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
-//! adapters ([`adapter`]), settings ([`options`]), the event loop ([`run`]), recording as it goes
-//! ([`record`]) and results ([`result`]).
+//! adapters ([`adapter`]), settings ([`options`]), the simulation loop ([`run`]) with its event
+//! handling (`events`), recording as it goes ([`record`]) and results ([`result`]).
 
 pub mod adapter;
 pub mod error;
+mod events;
 mod fault;
 pub mod model;
 pub mod options;
@@ -11,10 +12,11 @@ pub mod params;
 pub mod record;
 pub mod result;
 pub mod run;
+mod watch;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
-pub use error::SimError;
-pub use model::{CompiledModel, EventInfo};
+pub use error::{Chatter, SimError};
+pub use model::{CompiledModel, DiscreteInfo, EventInfo};
 pub use options::{
     OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice, VarSelection,
     DEFAULT_MAX_ROWS,

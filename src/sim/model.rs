@@ -9,12 +9,14 @@
 //! [`ParamSet`].
 
 use crate::eval::{CompiledDae, CompiledOde, DaeSpec, EvalError, OdeSpec, ParamPrograms};
-use crate::expr::{CmpOp, ExprId, Symbol};
+use std::collections::HashMap;
 use std::sync::Arc;
 
+use crate::expr::{display, CmpOp, ExprId, Symbol};
+use crate::model::{DiscreteKind, Location};
 use crate::reduce::{
-    EventId, FlatVarId, Names, ParamId, ParamTable, ReducedSystem, SlotId, SourceTable,
-    StructureReport, Table,
+    DiscreteId, EventId, FlatVarId, Names, ParamId, ParamTable, PreSource, ReducedSystem, SlotId,
+    SourceTable, StructureReport, Table,
 };
 
 use super::options::{OptionsError, VarSelection};
@@ -24,16 +26,101 @@ use super::params::ParamSet;
 /// [`CompiledModel::compile`]); not a valid model name, so it cannot clash.
 pub const PLACEHOLDER: &str = "(no unknowns)";
 
-/// An event as the simulator needs it (its name is in [`CompiledModel::events`]).
+/// An event (a `when` clause) as the simulator needs it (its name is in
+/// [`CompiledModel::events`]). Indices point into the evaluators' event values.
 #[derive(Clone, Debug)]
 pub struct EventInfo {
-    /// SUNDIALS root direction: −1 when the condition `lhs < rhs` becomes true (lhs − rhs
-    /// falls through zero), +1 for `lhs > rhs`.
-    pub direction: i32,
-    /// `(slot, index into the outputs)` of each re-initialisation.
+    /// The event value that is the condition's truth value (1 or 0).
+    pub condition: usize,
+    /// The condition as written.
+    pub text: String,
+    /// `(slot, event value)` of each re-initialisation.
     pub reinit: Vec<(SlotId, usize)>,
+    /// `(discrete variable, event value)` of each assignment.
+    pub assign: Vec<(DiscreteId, usize)>,
     /// Whether the simulation stops.
     pub stop: bool,
+    /// Where it is declared.
+    pub loc: Location,
+}
+
+/// A continuous condition as messages name it.
+#[derive(Clone, Debug)]
+struct ConditionName {
+    /// `condition `x < 0` in equation `der(x) = ...``.
+    what: String,
+    /// Where the equation or event is written.
+    loc: Option<Location>,
+}
+
+/// Names the continuous conditions of both evaluators: their text in the model's names, and the
+/// equation or event they are written in (the reduction relabels the flat comparisons the same
+/// way as the equations, so the sides match).
+fn name_conditions(
+    sys: &ReducedSystem,
+    dae: &CompiledDae,
+    ode: Option<&CompiledOde>,
+) -> HashMap<(CmpOp, ExprId, ExprId), ConditionName> {
+    let (n_params, n_discrete) = (sys.params().len(), sys.discrete().len());
+    let name = |s: Symbol| -> String {
+        match s {
+            Symbol::Time => "time".into(),
+            Symbol::Var(i) | Symbol::Der(i) => sys.slots().as_slice()[i as usize].clone(),
+            Symbol::Param(k) if (k as usize) < n_params => {
+                sys.params().names().as_slice()[k as usize].clone()
+            }
+            Symbol::Param(k) if (k as usize) < n_params + n_discrete => {
+                sys.discrete()[k as usize - n_params].name.clone()
+            }
+            Symbol::Param(k) => match sys.pre().get(k as usize - n_params - n_discrete) {
+                Some(PreSource::Discrete(d)) => format!("pre({})", sys.discrete()[d.index()].name),
+                Some(PreSource::Var(v)) => format!("pre({})", sys.vars().name(*v)),
+                None => format!("p[{k}]"),
+            },
+            Symbol::Disc(j) => format!("d[{j}]"),
+        }
+    };
+    let mut out = HashMap::new();
+    let conditions = (0..dae.n_crossing_roots()).map(|k| dae.condition(k)).chain(
+        ode.into_iter()
+            .flat_map(|o| (0..o.n_crossing_roots()).map(|k| o.condition(k))),
+    );
+    for key @ (cmp, lhs, rhs) in conditions {
+        let arena = sys.arena();
+        let text = format!(
+            "{} {} {}",
+            display::to_text(arena, lhs, &name),
+            cmp.symbol(),
+            display::to_text(arena, rhs, &name)
+        );
+        let origin = sys
+            .relations()
+            .iter()
+            .find(|r| (r.cmp, r.lhs.id(), r.rhs.id()) == key);
+        let named = match origin {
+            Some(r) => ConditionName {
+                what: format!("condition `{text}` in {}", r.text),
+                loc: Some(r.loc.clone()),
+            },
+            None => ConditionName {
+                what: format!("condition `{text}`"),
+                loc: None,
+            },
+        };
+        out.entry(key).or_insert(named);
+    }
+    out
+}
+
+/// A discrete variable as the simulator needs it.
+#[derive(Clone, Debug)]
+pub struct DiscreteInfo {
+    /// Flat name.
+    pub name: String,
+    /// Boolean, Integer or Real (an assigned value is made 0/1, rounded, or kept).
+    pub kind: DiscreteKind,
+    /// Where it is declared.
+    pub loc: Location,
 }
 
 /// A model ready to simulate.
@@ -48,6 +135,10 @@ pub struct CompiledModel {
     outputs: Vec<FlatVarId>,
     params: ParamTable,
     events: Table<EventId, EventInfo>,
+    discrete: Vec<DiscreteInfo>,
+    pre: Vec<PreSource>,
+    /// The continuous conditions of both evaluators, by `(cmp, lhs, rhs)`, named for messages.
+    condition_names: HashMap<(CmpOp, ExprId, ExprId), ConditionName>,
     report: StructureReport,
     /// Parameter defaults and start values, compiled (evaluated once per simulation).
     programs: ParamPrograms,
@@ -58,43 +149,61 @@ pub struct CompiledModel {
 impl CompiledModel {
     /// Compiles the reduced system into evaluators.
     pub fn compile(mut sys: ReducedSystem) -> Result<Self, EvalError> {
-        let n_p = sys.params().len();
+        // The evaluators' parameter vector: the model's parameters, the discrete variables,
+        // the pre() values.
+        let n_p = sys.params().len() + sys.discrete().len() + sys.pre().len();
         let n_vars = sys.var_values().len();
-        let mut outputs: Vec<ExprId> = sys.var_values().iter().map(|e| e.id()).collect();
-        let ids: Vec<EventId> = sys.events().names().ids().collect();
-        let roots: Vec<ExprId> = ids.into_iter().map(|k| sys.crossing(k).id()).collect();
-        // Each re-initialisation value is one more output, after the recorded variables.
+        let outputs: Vec<ExprId> = sys.var_values().iter().map(|e| e.id()).collect();
+        // Each event contributes its condition's truth value and its actions' right-hand sides
+        // to the event values.
+        let mut values: Vec<ExprId> = Vec::new();
+        let mut push = |e: ExprId| {
+            values.push(e);
+            values.len() - 1
+        };
         let events = sys.events().map(|ev| EventInfo {
-            direction: match ev.cmp {
-                CmpOp::Lt | CmpOp::Le => -1,
-                CmpOp::Gt | CmpOp::Ge => 1,
-            },
+            condition: push(ev.condition.id()),
+            text: ev.text.clone(),
             reinit: ev
                 .reinit
                 .iter()
-                .map(|&(slot, value)| {
-                    outputs.push(value.id());
-                    (slot, outputs.len() - 1)
-                })
+                .map(|&(slot, value)| (slot, push(value.id())))
+                .collect(),
+            assign: ev
+                .assign
+                .iter()
+                .map(|&(d, value)| (d, push(value.id())))
                 .collect(),
             stop: ev.stop,
+            loc: ev.loc.clone(),
         });
+        let discrete = sys
+            .discrete()
+            .iter()
+            .map(|d| DiscreteInfo {
+                name: d.name.clone(),
+                kind: d.kind,
+                loc: d.loc.clone(),
+            })
+            .collect();
+        let pre = sys.pre().to_vec();
+        let roots: Vec<ExprId> = Vec::new();
         let ids = |es: &[crate::reduce::SlotExpr]| es.iter().map(|e| e.id()).collect::<Vec<_>>();
         let mut residuals = ids(sys.residuals());
         let mut rhs = sys.ode_rhs().map(ids);
-        let mut starts = ids(sys.starts());
         // A model whose every unknown was solved explicitly (`2*x = time`) has no slot, but the
         // integrator must still step time, find event roots and record: it gets one placeholder
         // state, constant zero (`der = 0`), which no output reads.
         let placeholder = sys.slots().is_empty();
+        let mut placeholder_start = None;
         if placeholder {
             let zero = sys.arena_mut().constant(0.0);
             residuals.push(sys.arena_mut().symbol(Symbol::Der(0)));
             rhs.get_or_insert_with(Vec::new).push(zero);
-            starts.push(zero);
+            placeholder_start = Some(zero);
         }
         let n_y = residuals.len();
-        let dae = CompiledDae::compile(
+        let dae = CompiledDae::compile_with_events(
             sys.arena_mut(),
             &DaeSpec {
                 n_y,
@@ -103,9 +212,10 @@ impl CompiledModel {
                 roots: roots.clone(),
                 outputs: outputs.clone(),
             },
+            &values,
         )?;
         let ode = match rhs {
-            Some(rhs) => Some(CompiledOde::compile(
+            Some(rhs) => Some(CompiledOde::compile_with_events(
                 sys.arena_mut(),
                 &OdeSpec {
                     n_y,
@@ -114,10 +224,16 @@ impl CompiledModel {
                     roots,
                     outputs,
                 },
+                &values,
             )?),
             None => None,
         };
         debug_assert!(n_vars <= dae.n_outputs());
+        let condition_names = name_conditions(&sys, &dae, ode.as_ref());
+        // Start values: the slots' (and the placeholder's), then the discrete variables'.
+        let mut starts = ids(sys.starts());
+        starts.extend(placeholder_start);
+        starts.extend(sys.discrete().iter().map(|d| d.start.id()));
         let programs = ParamPrograms::compile(sys.arena(), &ids(sys.param_values()), &starts)?;
         let mut t = sys.into_tables();
         if placeholder {
@@ -134,6 +250,9 @@ impl CompiledModel {
             outputs: t.outputs,
             params: t.params,
             events,
+            discrete,
+            pre,
+            condition_names,
             report: t.report,
             programs,
             sources: Arc::new(t.sources),
@@ -165,7 +284,8 @@ impl CompiledModel {
         self.n_states
     }
 
-    /// Names of the recorded variables (every flat variable; the columns of a result).
+    /// Names of the recorded variables (every flat variable, then every discrete variable; the
+    /// columns of a result).
     pub fn vars(&self) -> &Names<FlatVarId> {
         &self.vars
     }
@@ -195,6 +315,10 @@ impl CompiledModel {
                         .filter(|v| !ids.contains(v))
                         .collect::<Vec<_>>(),
                 );
+                // The discrete variables (recorded after the flat variables) are part of the
+                // model's state too: a mode, a counter.
+                let first_discrete = self.vars.len() - self.discrete.len();
+                ids.extend(self.vars.ids().skip(first_discrete));
                 Ok(ids)
             }
             VarSelection::Patterns(patterns) => {
@@ -263,7 +387,51 @@ impl CompiledModel {
     /// Start values of the y slots for parameters `p` (derivatives start at zero; the
     /// integrator makes them consistent).
     pub fn start_values(&self, p: &[f64]) -> Vec<f64> {
-        self.programs.starts(p)
+        let mut s = self.programs.starts(p);
+        s.truncate(self.slots.len());
+        s
+    }
+
+    /// The discrete variables (recorded after the flat variables, see [`vars`](Self::vars)).
+    pub fn discrete(&self) -> &[DiscreteInfo] {
+        &self.discrete
+    }
+
+    /// What each `pre()` value of the evaluators' parameter vector holds.
+    pub fn pre(&self) -> &[PreSource] {
+        &self.pre
+    }
+
+    /// The evaluators' parameter vector for model parameters `p`: `p`, then the discrete
+    /// variables' start values, then the `pre()` values (a discrete variable's start; a
+    /// continuous variable's is set at each event).
+    pub fn evaluator_parameters(&self, p: &[f64]) -> Vec<f64> {
+        let starts = self.programs.starts(p);
+        let discrete = &starts[self.slots.len()..];
+        let mut full = p.to_vec();
+        full.extend_from_slice(discrete);
+        full.extend(self.pre.iter().map(|s| match *s {
+            PreSource::Discrete(j) => discrete[j.index()],
+            PreSource::Var(_) => 0.0,
+        }));
+        full
+    }
+
+    /// A continuous condition of the evaluator whose table is `conds`, for messages: its text
+    /// and, when known, where it is written.
+    pub(super) fn describe_condition(
+        &self,
+        conds: &super::adapter::ConditionTable,
+        c: usize,
+    ) -> (String, Option<Location>) {
+        match conds
+            .conditions
+            .get(c)
+            .and_then(|k| self.condition_names.get(k))
+        {
+            Some(n) => (n.what.clone(), n.loc.clone()),
+            None => (format!("event condition #{c}"), None),
+        }
     }
 
     /// The equations, parameter values and start values as the model file writes them, with
