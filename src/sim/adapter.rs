@@ -292,6 +292,10 @@ pub trait Integrator {
     fn conditions(&mut self, yp: &[f64], out: &mut [bool]);
     /// Evaluates every root function (user events, then crossings) at the current point.
     fn roots(&mut self, yp: &[f64], out: &mut [f64]);
+    /// Evaluates the root functions a time `dt` ahead of the current point, along the current
+    /// rate of change (`y + dt*y'`): whether a function that is exactly zero here leaves zero
+    /// (SUNDIALS' own check before it steps on from a root, `cvRcheck2`/`IDARcheck2`).
+    fn roots_ahead(&mut self, yp: &[f64], dt: f64, out: &mut [f64]);
     /// Evaluates the event values (`when` conditions, actions) at the current point.
     fn event_values(&mut self, yp: &[f64], out: &mut [f64]);
     /// Watches each root function in a direction (`-1`, `+1`, or `0` for both).
@@ -450,6 +454,12 @@ where
     }
     fn roots(&mut self, yp: &[f64], out: &mut [f64]) {
         at_current_point(self, yp, |m, ws, at| m.roots(ws, at, out));
+    }
+    fn roots_ahead(&mut self, yp: &[f64], dt: f64, out: &mut [f64]) {
+        let t = self.t() + dt;
+        let y: Vec<f64> = self.y().iter().zip(yp).map(|(y, d)| y + dt * d).collect();
+        let (m, inputs) = self.system_mut().split();
+        inputs.at(t, &y, yp, |ws, at| m.roots(ws, at, out));
     }
     fn event_values(&mut self, yp: &[f64], out: &mut [f64]) {
         at_current_point(self, yp, |m, ws, at| m.event_values(ws, at, out));

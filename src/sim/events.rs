@@ -272,9 +272,22 @@ impl<'m> EventHandler<'m> {
         integ.roots(&self.yp, &mut self.roots);
         // A reported crossing whose function is exactly zero here: SUNDIALS refuses to go on
         // from a root at which a root function stays zero, so restart (a zero at the start
-        // point is one it watches until it leaves zero).
+        // point is one it watches until it leaves zero). Not needed for a relation that only an
+        // action-less event reads (a ball's vertical speed at its apex, `stop = false`, no
+        // `reinit`/`assign`) when the function leaves zero just ahead: restarting would only cost
+        // work and change the step sequence.
         let off = self.conds.n_user_roots;
-        let on_zero = (0..n_cont).any(|c| crossed[c] != 0 && self.roots[off + c] == 0.0);
+        let zero: Vec<usize> = (0..n_cont)
+            .filter(|&c| crossed[c] != 0 && self.roots[off + c] == 0.0)
+            .collect();
+        let on_zero = zero.iter().any(|&c| self.needs_restart_on_zero(c))
+            || (!zero.is_empty() && {
+                // SUNDIALS' probe distance: 100 units of round-off relative to the time scale.
+                let dt = 100.0 * f64::EPSILON * (t.abs() + integ.stats().last_step.abs());
+                let mut ahead = vec![0.0; self.roots.len()];
+                integ.roots_ahead(&self.yp, dt, &mut ahead);
+                zero.iter().any(|&c| ahead[off + c] == 0.0)
+            });
         let held = integ.inputs().modes.clone();
         let mut pre = held.clone();
         let mut now = held.clone();
@@ -339,6 +352,20 @@ impl<'m> EventHandler<'m> {
             restarted = true;
         }
         Ok(Instant { restarted, stop })
+    }
+
+    /// Whether a crossing of continuous condition `c` exactly on zero must restart the
+    /// integrator: when the model's equations or outputs read it, or an event with an action
+    /// (`reinit`, `assign`, `stop`) reads it.
+    fn needs_restart_on_zero(&self, c: usize) -> bool {
+        self.conds.read_by_model[c]
+            || self
+                .event_relations
+                .iter()
+                .zip(self.model.events().items())
+                .any(|(rel, ev)| {
+                    rel.contains(&c) && (ev.stop || !ev.reinit.is_empty() || !ev.assign.is_empty())
+                })
     }
 
     /// Fires events `fired` at `t`: logs and watches them, evaluates every action with the
