@@ -6,6 +6,7 @@ mod fit_aero;
 mod fit_swing;
 mod flight;
 pub mod interrupt;
+mod modes;
 mod output;
 mod progress;
 mod recording;
@@ -40,6 +41,9 @@ enum Command {
     /// Print the structure report of a model: counts before and after simplification, BLT
     /// blocks, index verdict.
     Check(check::CheckArgs),
+    /// Linearize a model at its initial point (or after simulating to --at T) and print its
+    /// modes: natural frequency (Hz), damping ratio, eigenvalue, dominant states.
+    Modes(modes::ModesArgs),
     /// Fly a golf ball from launch-monitor numbers: carry, apex, landing (bare numbers are SI).
     Flight(Box<flight::FlightArgs>),
     /// Fit the calibrated ball's coefficients to launch-monitor averages and print the residuals
@@ -151,6 +155,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
+        Command::Modes(a) => modes::run(a),
         Command::Flight(a) => flight::run(a),
         Command::Swing(a) => swing::run(a),
         Command::FitAero(a) => fit_aero::run(a),

@@ -1,11 +1,13 @@
 //! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
 //! adapters ([`adapter`]), settings ([`options`]), the simulation loop ([`run`]) with its event
-//! handling (`events`), recording as it goes ([`record`]) and results ([`result`]).
+//! handling (`events`), recording as it goes ([`record`]) and results ([`result`]); linear
+//! analysis about a consistent point ([`linearize`]).
 
 pub mod adapter;
 pub mod error;
 mod events;
 mod fault;
+pub mod linearize;
 pub mod model;
 pub mod options;
 pub mod params;
@@ -16,6 +18,7 @@ mod watch;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use error::{Chatter, SimError};
+pub use linearize::{Linearization, LinearizeError, Mode};
 pub use model::{CompiledModel, DiscreteInfo, EventInfo};
 pub use options::{
     OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice, VarSelection,
