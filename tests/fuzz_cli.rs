@@ -61,6 +61,10 @@ const TARGETS: &[Target] = &[
         options: &[("--model", "--model")],
     },
     Target {
+        base: &["modes", BALL],
+        options: &[("--at", "--at"), ("--set", "--set"), ("--model", "--model")],
+    },
+    Target {
         base: FLIGHT_BASE,
         options: &[
             ("--ball-speed", "--ball-speed"),

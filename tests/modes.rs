@@ -188,6 +188,62 @@ fn cli_json_parses_and_bad_values_exit_2() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+    // A model error exits 1: --at on a model with discrete variables.
+    let discrete = fairway(&["modes", "tests/models/clutch.toml", "--at", "0.1 s"]);
+    assert_eq!(discrete.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&discrete.stderr).contains("discrete variables"));
     let missing = fairway(&["modes", "tests/models/no_such_file.toml"]);
     assert_eq!(missing.status.code(), Some(1));
+}
+
+#[test]
+fn the_example_of_docs_linear_analysis_is_what_the_command_prints() {
+    let doc = std::fs::read_to_string(repo_path("docs/linear-analysis.md")).expect("read doc");
+    let prompt = "$ fairway modes tests/models/damped_oscillator.toml\n";
+    let start = doc.find(prompt).expect("the example in the doc") + prompt.len();
+    let shown = &doc[start..start + doc[start..].find("```").expect("end of block")];
+    let out = fairway(&["modes", "tests/models/damped_oscillator.toml"]);
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), shown);
+}
+
+#[test]
+fn free_fall_has_two_rigid_body_modes_without_damping_ratio() {
+    // The bouncing ball between bounces: h' = v, v' = -g, so A = [[0, 1], [0, 0]] (a double
+    // zero eigenvalue): rigid-body modes, `damping_ratio` null in JSON.
+    let out = fairway(&["modes", "models/reference/bouncing_ball.toml", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let modes = v["modes"].as_array().expect("modes");
+    assert_eq!(modes.len(), 2);
+    for m in modes {
+        assert_eq!(m["rigid"], true);
+        assert!(m["damping_ratio"].is_null());
+        assert_eq!(m["frequency_hz"].as_f64(), Some(0.0));
+    }
+}
+
+#[test]
+fn rigid_body_modes_come_first_then_ascending_frequency() {
+    // The damped oscillator without its spring (k = 0) is a free mass with a damper:
+    // eigenvalues 0 (position, no restoring force) and -c/m (m = 2 kg, c = 8 N s/m).
+    let modes = modes_of("tests/models/damped_oscillator.toml", &[("k", 0.0)]);
+    assert_eq!(modes.len(), 2, "{modes:?}");
+    assert!(
+        modes[0].rigid && modes[0].damping_ratio.is_none(),
+        "{modes:?}"
+    );
+    // The other: a real eigenvalue -c/m = -4 1/s, damping ratio 1.
+    assert!(!modes[1].rigid);
+    assert_rel("decay", modes[1].re, -8.0 / 2.0, 1e-12);
+    assert_eq!(modes[1].im, 0.0);
+    assert_rel("damping ratio", modes[1].damping_ratio.unwrap(), 1.0, 1e-12);
+    let chain = modes_of("tests/models/spring_mass_chain.toml", &[]);
+    assert!(chain
+        .windows(2)
+        .all(|w| w[0].frequency_hz < w[1].frequency_hz));
 }

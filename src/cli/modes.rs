@@ -142,15 +142,23 @@ fn table(name: &str, lin: &Linearization, modes: &[Mode]) -> String {
         "damping",
         "eigenvalue 1/s"
     );
+    if modes.is_empty() {
+        outln!(
+            out,
+            "  (no states: every unknown is algebraic, nothing oscillates)"
+        );
+    }
     for (k, m) in modes.iter().enumerate() {
         let zeta = match m.damping_ratio {
             Some(z) => format!("{z:.6}"),
             None => "rigid".to_string(),
         };
+        // `+ 0.0` prints the -0 of a zero eigenvalue as 0.
+        let re = m.re + 0.0;
         let lambda = if m.im == 0.0 {
-            format!("{:.6e}", m.re)
+            format!("{re:.6e}")
         } else {
-            format!("{:.6e} ± {:.6e}i", m.re, m.im)
+            format!("{re:.6e} ± {:.6e}i", m.im)
         };
         let states: Vec<String> = m
             .dominant_states
