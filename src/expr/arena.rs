@@ -718,9 +718,21 @@ impl ExprArena {
     /// Evaluates `id` with symbol values from `value`. Event-guarded `if`s are evaluated
     /// directly (this is the reference interpreter, used for parameters, tests and start values).
     pub fn eval(&self, id: ExprId, value: &mut dyn FnMut(Symbol) -> f64) -> f64 {
-        let order = self.reachable(&[id]);
+        self.eval_all(&[id], value).1[&id]
+    }
+
+    /// Evaluates every node reachable from `roots` with symbol values from `value`, as
+    /// [`eval`](Self::eval) does: the nodes in evaluation order (children before parents) and
+    /// each node's value, for callers that look at intermediate results (explaining where a
+    /// non-finite value arose).
+    pub fn eval_all(
+        &self,
+        roots: &[ExprId],
+        value: &mut dyn FnMut(Symbol) -> f64,
+    ) -> (Vec<ExprId>, HashMap<ExprId, f64>) {
+        let order = self.reachable(roots);
         let mut vals: HashMap<ExprId, f64> = HashMap::with_capacity(order.len());
-        for n in order {
+        for &n in &order {
             let v = match self.node(n) {
                 Node::Const(bits) => f64::from_bits(bits),
                 Node::Sym(s) => value(s),
@@ -743,7 +755,7 @@ impl ExprArena {
             };
             vals.insert(n, v);
         }
-        vals[&id]
+        (order, vals)
     }
 }
 

@@ -522,30 +522,10 @@ impl SourceTable {
 
     /// The innermost operation of `e` whose value is not finite although its operands are.
     fn origin(&self, e: ExprId, value: &dyn Fn(Symbol) -> f64) -> Option<FailedOperation> {
-        let mut vals: HashMap<ExprId, f64> = HashMap::new();
-        for n in self.arena.reachable(&[e]) {
+        let (order, vals) = self.arena.eval_all(&[e], &mut |s| value(s));
+        for n in order {
             let node = self.arena.node(n);
-            let v = match node {
-                Node::Const(bits) => f64::from_bits(bits),
-                Node::Sym(s) => value(s),
-                Node::Unary(op, x) => op.apply(vals[&x]),
-                Node::Binary(op, a, b) => op.apply(vals[&a], vals[&b]),
-                Node::If {
-                    cmp,
-                    lhs,
-                    rhs,
-                    then,
-                    otherwise,
-                    ..
-                } => {
-                    if cmp.apply(vals[&lhs], vals[&rhs]) {
-                        vals[&then]
-                    } else {
-                        vals[&otherwise]
-                    }
-                }
-            };
-            vals.insert(n, v);
+            let v = vals[&n];
             let operands: Vec<ExprId> = match node {
                 Node::Sym(_) => continue,
                 Node::If {
