@@ -43,9 +43,7 @@ pub mod trackman;
 
 use std::ops::ControlFlow;
 
-use crate::optimize::{
-    self, Bound, Budget, GlobalAlgorithm, GlobalPass, LocalAlgorithm, LocalPass, OptimizeError,
-};
+use crate::optimize::{self, Bound, OptimizeError};
 
 pub use self::penalty::DragBand;
 pub use self::trackman::{from_si, load_shots, parse_shots, ClubShot, DataError};
@@ -342,22 +340,14 @@ impl FitSettings {
     /// with initial steps of 5 % of each range, small enough to stay local to the global point.
     pub fn optimizer(&self) -> optimize::Settings {
         optimize::Settings {
-            global: GlobalPass {
-                algorithm: GlobalAlgorithm::Crs2Lm,
-                budget: Budget::evals(self.global_evals),
-                population: 0,
-            },
-            local: LocalPass {
-                algorithm: LocalAlgorithm::Bobyqa,
-                budget: Budget {
-                    max_evals: self.local_evals,
-                    xtol_rel: self.xtol_rel,
-                    ftol_rel: 0.0,
-                },
-                step_fraction: 0.05,
-            },
-            seed: self.seed,
             failure_value: FAILED_OBJECTIVE,
+            ..optimize::Settings::crs2_then_bobyqa(
+                self.global_evals,
+                self.local_evals,
+                self.xtol_rel,
+                0.05,
+                self.seed,
+            )
         }
     }
 }

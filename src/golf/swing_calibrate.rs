@@ -37,9 +37,7 @@ use std::ops::ControlFlow;
 
 use serde::Serialize;
 
-use crate::optimize::{
-    self, Bound, Budget, GlobalAlgorithm, GlobalPass, LocalAlgorithm, LocalPass, OptimizeError,
-};
+use crate::optimize::{self, Bound, OptimizeError};
 
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 use crate::sim::{FlatVarId, ParamId, ParamSet, ParamSetError};
@@ -332,22 +330,14 @@ impl FitSettings {
     /// The optimizer's settings: CRS2-LM without a tolerance (it runs its budget), then BOBYQA.
     pub fn optimizer(&self) -> optimize::Settings {
         optimize::Settings {
-            global: GlobalPass {
-                algorithm: GlobalAlgorithm::Crs2Lm,
-                budget: Budget::evals(self.global_evals),
-                population: 0,
-            },
-            local: LocalPass {
-                algorithm: LocalAlgorithm::Bobyqa,
-                budget: Budget {
-                    max_evals: self.local_evals,
-                    xtol_rel: self.xtol_rel,
-                    ftol_rel: 0.0,
-                },
-                step_fraction: self.step_fraction,
-            },
-            seed: self.seed,
             failure_value: FAILED_OBJECTIVE,
+            ..optimize::Settings::crs2_then_bobyqa(
+                self.global_evals,
+                self.local_evals,
+                self.xtol_rel,
+                self.step_fraction,
+                self.seed,
+            )
         }
     }
 }

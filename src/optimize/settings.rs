@@ -116,6 +116,32 @@ pub struct Settings {
 /// from overflowing a quadratic model.
 pub const FAILURE_VALUE: f64 = 1e9;
 
+impl Settings {
+    /// The pair both calibrations use (see [`Default`](Settings::default)): CRS2-LM for
+    /// `global_evals` evaluations without a tolerance (it runs its budget), then BOBYQA for up
+    /// to `local_evals` with `xtol_rel` and initial steps of `step_fraction` of each range.
+    pub fn crs2_then_bobyqa(
+        global_evals: u32,
+        local_evals: u32,
+        xtol_rel: f64,
+        step_fraction: f64,
+        seed: u64,
+    ) -> Self {
+        let mut s = Self {
+            seed,
+            ..Self::default()
+        };
+        s.global.budget = Budget::evals(global_evals);
+        s.local.budget = Budget {
+            max_evals: local_evals,
+            xtol_rel,
+            ftol_rel: 0.0,
+        };
+        s.local.step_fraction = step_fraction;
+        s
+    }
+}
+
 impl Default for Settings {
     /// CRS2-LM then BOBYQA, the pair both calibrations use: CRS2 is the robust stochastic
     /// search of NLopt that honours the start, BOBYQA the most economical bounded local method
