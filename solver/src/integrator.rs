@@ -386,6 +386,12 @@ impl<F: Family> Solver<F> {
         &mut self.ud.get_mut().system
     }
 
+    /// The current time and solution together with the system, borrowed at once: a caller that
+    /// evaluates the system at the current point needs no copy of `y`.
+    pub fn state_and_system_mut(&mut self) -> (f64, &[f64], &mut F::System) {
+        (self.t, self.y.as_slice(), &mut self.ud.get_mut().system)
+    }
+
     /// Frees the integrator and returns the system.
     pub fn into_system(self) -> F::System {
         let Solver { mem, ud, .. } = self;

@@ -410,9 +410,10 @@ where
     F: Family,
     F::System: Adapted,
 {
-    let (t, y) = (solver.t(), solver.y().to_vec());
-    let (m, inputs) = solver.system_mut().split();
-    inputs.at(t, &y, yp, |ws, at| f(m, ws, at))
+    // Borrowed together, so recording a row copies nothing.
+    let (t, y, system) = solver.state_and_system_mut();
+    let (m, inputs) = system.split();
+    inputs.at(t, y, yp, |ws, at| f(m, ws, at))
 }
 
 impl<F> Integrator for Solver<F>
