@@ -431,12 +431,23 @@ impl Driver {
         let n = face.normal();
         let centre = add(face.r, scale(BALL_RADIUS_M, n));
         let tee_height_m = centre[2] - BALL_RADIUS_M;
-        let no_shot = |what: String| Candidate {
-            impact_time_s: tc,
-            tee_height_m,
-            shot: None,
-            discarded: Some(Discard::NoImpact { what: what.clone() }),
-            broken: vec![Discard::NoImpact { what }],
+        let distance_m = face.r[0].hypot(face.r[1]);
+        let too_close = (distance_m < BODY_CLEARANCE_M).then_some(Discard::TooClose { distance_m });
+        // The ground and body rules do not need a launch, so a candidate without one lists them
+        // too (before `no_impact`, in the table's order).
+        let no_shot = |what: String| {
+            let broken: Vec<Discard> = [ground.clone(), too_close.clone()]
+                .into_iter()
+                .flatten()
+                .chain([Discard::NoImpact { what }])
+                .collect();
+            Candidate {
+                impact_time_s: tc,
+                tee_height_m,
+                shot: None,
+                discarded: broken.first().cloned(),
+                broken,
+            }
         };
         let (velocity, spin) = match strike {
             Strike::Momentum(head) => {
@@ -487,10 +498,9 @@ impl Driver {
         let flight = self.fly(&launch, air)?;
         phases.flights_s += clock.elapsed().as_secs_f64();
         let shot = shot(face, &launch, &flight);
-        let distance_m = face.r[0].hypot(face.r[1]);
         let broken: Vec<Discard> = [
             ground,
-            (distance_m < BODY_CLEARANCE_M).then_some(Discard::TooClose { distance_m }),
+            too_close,
             (shot.spin_axis_deg.abs() > MAX_SPIN_AXIS_DEG).then_some(Discard::Sidespin {
                 spin_axis_deg: shot.spin_axis_deg,
             }),
