@@ -58,7 +58,44 @@ fn volumetric_and_momentum_ball_speeds_agree_within_a_few_percent() {
             sb.ball_speed_mps,
             sa.ball_speed_mps
         );
+        // The impulse has no duration; the volumetric contact has its contact time and peak
+        // force, which follow the contact's design point (docs/components/contact.md: 0.467 ms
+        // and 14.03 kN on the free 204 g head at 45 m/s) scaled to this candidate's normal
+        // approach speed v_n: with V ≈ π R δ² the energy balance gives δ_max ∝ v_n^(2/3), so
+        // F ∝ m*^(2/3) v_n^(4/3) and t ∝ m*^(1/3) v_n^(-1/3) (m* the reduced mass).
+        assert!(sa.contact_time_s.is_none() && sa.peak_force_n.is_none());
+        let (t_c, f_peak) = (sb.contact_time_s.unwrap(), sb.peak_force_n.unwrap());
+        let v_n = sb.clubhead_speed_mps
+            * dot(
+                unit(sb.club_path_deg, sb.attack_angle_deg),
+                unit(sb.face_angle_deg, sb.dynamic_loft_deg),
+            );
+        let t_ratio = t_c / (4.67e-4 * (45.0 / v_n).cbrt());
+        let f_ratio = f_peak / (1.403e4 * (v_n / 45.0).powf(4.0 / 3.0));
+        // Upper bounds: a head held on the shaft is heavier at the face than the free head, at
+        // most infinitely heavy, which raises m* from 37.5 g to the ball's 45.9 g (+22 %): the
+        // time by up to 7 % and the force by up to 15 %. Lower bounds, and 3 % on top of each:
+        // the cap volume's departure from π R δ² and the damping's speed dependence between
+        // these 30-40 m/s and 45 m/s. Measured: time 0.99-1.00, force 1.03-1.05.
+        assert!(
+            (0.97..1.10).contains(&t_ratio),
+            "contact {t_c} s at v_n {v_n} m/s"
+        );
+        assert!(
+            (0.97..1.18).contains(&f_ratio),
+            "peak {f_peak} N at v_n {v_n} m/s"
+        );
     }
+}
+
+/// The unit vector of azimuth `az` (deg, positive to the right, −y) and elevation `el` (deg).
+fn unit(az: f64, el: f64) -> [f64; 3] {
+    let (az, el) = (az.to_radians(), el.to_radians());
+    [el.cos() * az.cos(), -el.cos() * az.sin(), el.sin()]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[test]
@@ -211,6 +248,8 @@ fn cli_json_has_the_keys_with_units() {
         "carry_m",
         "lateral_m",
         "tee_height_mm",
+        "contact_time_ms",
+        "peak_force_n",
     ] {
         assert!(v[key].is_f64(), "key {key}: {}", v[key]);
     }
@@ -219,6 +258,30 @@ fn cli_json_has_the_keys_with_units() {
         .unwrap()
         .starts_with("ground_contact"));
     assert_eq!(v["candidates"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn cli_json_of_the_momentum_impact_has_no_contact_time_or_force() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fairway"))
+        .args([
+            "drive",
+            "--club",
+            "models/golf/club_rigid.toml",
+            "--impact",
+            "momentum",
+            "--candidates",
+            "2",
+            "--json",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["ball_speed_kmh"].is_f64());
+    for key in ["contact_time_ms", "peak_force_n"] {
+        assert!(v[key].is_null(), "key {key}: {}", v[key]);
+    }
 }
 
 #[test]

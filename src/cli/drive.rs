@@ -153,6 +153,8 @@ fn shot_json(s: &Shot) -> Value {
         "carry_yd": s.carry_m / 0.9144,
         "carry_m": s.carry_m,
         "lateral_m": s.lateral_m,
+        "contact_time_ms": s.contact_time_s.map(|t| t * 1e3),
+        "peak_force_n": s.peak_force_n,
     })
 }
 
@@ -298,6 +300,11 @@ fn text_report(file: &SwingFile, club: &Path, d: &Drive) -> String {
         1,
     );
     row(&mut out, "lateral [m]", s.lateral_m, None, 1);
+    // The volumetric impact's contact (the momentum model's impulse has no duration).
+    if let (Some(t), Some(f)) = (s.contact_time_s, s.peak_force_n) {
+        row(&mut out, "contact time [ms]", t * 1e3, None, 3);
+        row(&mut out, "peak force [kN]", f * 1e-3, None, 2);
+    }
     row(
         &mut out,
         "tee height [mm]",

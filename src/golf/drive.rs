@@ -212,6 +212,10 @@ pub struct Shot {
     pub carry_m: f64,
     /// Lateral offset at landing, m, positive right.
     pub lateral_m: f64,
+    /// Contact time of the volumetric impact, s (None: the momentum model's impulse has none).
+    pub contact_time_s: Option<f64>,
+    /// Peak normal contact force of the volumetric impact, N (None for the momentum model).
+    pub peak_force_n: Option<f64>,
     /// The ball's state after impact (flight axes: x target, y left, z up).
     #[serde(skip)]
     pub launch: Launch,
@@ -449,7 +453,7 @@ impl Driver {
                 broken,
             }
         };
-        let (velocity, spin) = match strike {
+        let (velocity, spin, contact) = match strike {
             Strike::Momentum(head) => {
                 let ball = Body {
                     mass: BALL_MASS_KG,
@@ -460,7 +464,7 @@ impl Driver {
                 };
                 let club = face.head(head.mass, head.cm, &head.inertia);
                 match momentum_impact(&ball, &club, face.r, n, RESTITUTION, FRICTION) {
-                    Ok(o) => (o.ball.velocity, o.ball.angular_velocity),
+                    Ok(o) => (o.ball.velocity, o.ball.angular_velocity, None),
                     Err(e @ ImpactError::NotApproaching { .. }) => {
                         return Ok(no_shot(e.to_string()))
                     }
@@ -479,7 +483,7 @@ impl Driver {
             } => {
                 let placed = add(face.r, scale(BALL_RADIUS_M + volumetric::GAP_M, n));
                 let s = model.strike((self.swing.compiled(), params), (names, row), tc, placed)?;
-                (s.velocity, s.spin)
+                (s.velocity, s.spin, Some((s.contact_time_s, s.peak_force_n)))
             }
         };
         phases.impacts_s += clock.elapsed().as_secs_f64();
@@ -497,7 +501,7 @@ impl Driver {
         let clock = std::time::Instant::now();
         let flight = self.fly(&launch, air)?;
         phases.flights_s += clock.elapsed().as_secs_f64();
-        let shot = shot(face, &launch, &flight);
+        let shot = shot(face, &launch, &flight, contact);
         let broken: Vec<Discard> = [
             ground,
             too_close,
@@ -648,8 +652,9 @@ fn ground_contact(t: &[f64], h: &[f64], tc: f64) -> Option<Discard> {
     })
 }
 
-/// The launch-monitor numbers of a shot.
-fn shot(face: &Face, launch: &Launch, flight: &FlightResult) -> Shot {
+/// The launch-monitor numbers of a shot; `contact` the volumetric impact's contact time (s) and
+/// peak force (N).
+fn shot(face: &Face, launch: &Launch, flight: &FlightResult, contact: Option<(f64, f64)>) -> Shot {
     let ln = launch_numbers(launch.velocity, launch.spin);
     let speed = crate::golf::impact::linalg::norm(face.v);
     let n = face.normal();
@@ -667,6 +672,8 @@ fn shot(face: &Face, launch: &Launch, flight: &FlightResult) -> Shot {
         face_angle_deg: angles::face_angle_deg(n),
         carry_m: flight.carry_m,
         lateral_m: -flight.lateral_m,
+        contact_time_s: contact.map(|c| c.0),
+        peak_force_n: contact.map(|c| c.1),
         launch: *launch,
     }
 }

@@ -25,6 +25,12 @@ pub const GAP_M: f64 = 1e-4;
 /// Simulated time from the placement, s: the contact lasts about 0.5 ms
 /// (docs/components/contact.md); 1 ms leaves the ball clear of the face.
 pub const DURATION_S: f64 = 1e-3;
+/// Output times over the run, evenly spaced and ending at its end, for the peak contact force:
+/// 5 µs apart, so a force pulse of about 0.47 ms (close to half a sine) is sampled within
+/// `1 - cos(π 5 µs / 0.94 ms)` ≈ 1.4e-4 of its peak. The touch and the release are not
+/// sampled but located: the contact's `delta > 0` switches by root finding, and the run records
+/// a row at each switch.
+pub const FORCE_SAMPLES: usize = 200;
 
 /// The ball after the impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +43,10 @@ pub struct Strike {
     pub position: V3,
     /// IDA steps the impact took.
     pub steps: u64,
+    /// Contact time, s: from the touch to the release (the contact's switches).
+    pub contact_time_s: f64,
+    /// Largest recorded normal contact force, N ([`FORCE_SAMPLES`]).
+    pub peak_force_n: f64,
 }
 
 /// Whether an unknown of the impact model belongs to what it adds to the golfer.
@@ -181,13 +191,23 @@ impl ImpactModel {
             start.push((format!("ball_joint.r_rel_{axis}"), c));
         }
         let t_end = tc + DURATION_S;
+        let n = FORCE_SAMPLES as f64;
+        let times = (1..=FORCE_SAMPLES)
+            .map(|k| {
+                if k == FORCE_SAMPLES {
+                    t_end
+                } else {
+                    tc + DURATION_S * k as f64 / n
+                }
+            })
+            .collect();
         let opts = SimOptions {
             t_start: tc,
             t_end,
             rtol: 1e-8,
             atol: 1e-10,
             atol_of: self.atol_of.clone(),
-            output: OutputTimes::Times(vec![t_end]),
+            output: OutputTimes::Times(times),
             algebraic_error_test: false,
             vars: VarSelection::Ids(self.vars.clone()),
             ..SimOptions::default()
@@ -204,11 +224,31 @@ impl ImpactModel {
                 ),
             });
         }
+        let (contact_time_s, peak_force_n) = contact_of(&res.times, &res.rows, tc)?;
         Ok(Strike {
             position: [last[0], last[1], last[2]],
             velocity: [last[3], last[4], last[5]],
             spin: [last[6], last[7], last[8]],
-            steps: res.stats.steps as u64,
+            steps: res.stats.steps,
+            contact_time_s,
+            peak_force_n,
         })
     }
+}
+
+/// Contact time (s) and peak normal force (N) of an impact's recorded rows (columns of
+/// [`VARS`]): the touch is the row before the first loaded one and the release the row after
+/// the last (the contact's switch rows, at its roots); the peak is the largest sampled force.
+fn contact_of(times: &[f64], rows: &[Vec<f64>], tc: f64) -> Result<(f64, f64), DriveError> {
+    let loaded = |r: &Vec<f64>| r[9] > 0.0;
+    let (Some(first), Some(last)) = (rows.iter().position(loaded), rows.iter().rposition(loaded))
+    else {
+        return Err(DriveError::BadInput {
+            what: format!("the ball never touched the face in the impact at {tc} s"),
+        });
+    };
+    let touch = times[first.saturating_sub(1)];
+    let release = times[(last + 1).min(times.len() - 1)];
+    let peak = rows[first..=last].iter().map(|r| r[9]).fold(0.0, f64::max);
+    Ok((release - touch, peak))
 }
