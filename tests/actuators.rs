@@ -17,6 +17,7 @@ const ACTIVATION: &str = "models/reference/actuator_activation.toml";
 const SHOULDER: &str = "models/reference/actuator_shoulder.toml";
 const PASSIVE: &str = "models/reference/actuator_passive.toml";
 const JOINT: &str = "models/reference/actuator_joint.toml";
+const HOLD: &str = "models/reference/actuator_hold.toml";
 
 // The Figure 2 example of [McNally2018] (section 2.1) and the [vanSoest1993] constants it uses.
 const T_FIG2: f64 = 50.0; // N*m
@@ -525,4 +526,63 @@ fn documentation_example_runs_as_documented() {
         checked += 1;
     }
     assert_eq!(checked, 2, "both documented expectations were checked");
+}
+
+#[test]
+fn address_hold_holds_then_fades_with_the_deactivation_law() {
+    // models/reference/actuator_hold.toml: K = 200 N*m/rad, c = 10 N*m*s/rad, q_ref = 0.3 rad,
+    // released at 0.5 s with tau_deact = 40 ms, on a 0.3 kg*m^2 rotor loaded by 2 N*m.
+    const K: f64 = 200.0;
+    const C: f64 = 10.0;
+    const Q_REF: f64 = 0.3;
+    const T_RELEASE: f64 = 0.5;
+    const TAU_DEACT: f64 = 0.04;
+    const J: f64 = 0.3;
+    const LOAD: f64 = 2.0;
+    let (_, model) = compile(HOLD);
+    let times: Vec<f64> = (1..160).map(|k| k as f64 * 0.005).collect();
+    let r = run(&model, &[], 0.8, times.clone());
+    // Before the release the hold is a damped spring (zeta = c / (2 sqrt(K J)) = 0.65, decay
+    // rate zeta * omega_n = 16.7 /s): by 0.5 s the start transient (0.01 rad) has shrunk to
+    // 0.01 e^-8.3 = 2.5e-6 rad, so the rotor sits at q_ref + load / K to within 1e-5 rad.
+    assert_abs(
+        "static deflection under the load",
+        value_at(&r, "hold.q", T_RELEASE),
+        Q_REF + LOAD / K,
+        1e-5,
+    );
+    // The torque is the formula at every output time, from the recorded angle and rate (1e-9:
+    // round-off of the recorded values; the release switch at 0.5 s is an event).
+    for &t in &times {
+        let q = value_at(&r, "hold.q", t);
+        let w = value_at(&r, "hold.w", t);
+        let f = if t < T_RELEASE {
+            1.0
+        } else {
+            (-(t - T_RELEASE) / TAU_DEACT).exp()
+        };
+        assert_abs(
+            &format!("hold level at {t}"),
+            value_at(&r, "hold.f", t),
+            f,
+            1e-12,
+        );
+        assert_abs(
+            &format!("hold torque at {t}"),
+            value_at(&r, "hold.tau", t),
+            f * (-K * (q - Q_REF) - C * w),
+            1e-9,
+        );
+    }
+    // After the release the load wins: the rotor spins up, and 300 ms (7.5 tau_deact) later the
+    // hold is down to e^-7.5 = 5.5e-4 of its level.
+    assert!(
+        value_at(&r, "body.w", 0.8) > 1.0,
+        "the released rotor must spin up"
+    );
+    // Energy: the work of the hold and of the load equals the rotor's kinetic energy (1e-6 J
+    // bounds the integration error of the work integrals at rtol 1e-10).
+    let w = r.final_value("body.w").expect("body.w");
+    let work = r.final_value("W_hold").expect("W_hold") + r.final_value("W_load").expect("W_load");
+    assert_abs("work = kinetic energy", work, 0.5 * J * w * w, 1e-6);
 }

@@ -41,11 +41,20 @@ fn volumetric_and_momentum_ball_speeds_agree_within_a_few_percent() {
     )
     .with_volumetric(ImpactModel::new(Some(club)).unwrap());
     let file = table1().unwrap();
-    let m = drive_file(&driver, &file, 4, ImpactKind::Momentum);
-    let v = drive_file(&driver, &file, 4, ImpactKind::Volumetric);
+    let m = drive_file(&driver, &file, 8, ImpactKind::Momentum);
+    let v = drive_file(&driver, &file, 8, ImpactKind::Volumetric);
+    let mut compared = 0;
     for (a, b) in m.candidates.iter().zip(&v.candidates) {
         assert_eq!(a.impact_time_s, b.impact_time_s);
-        let (sa, sb) = (a.shot.as_ref().unwrap(), b.shot.as_ref().unwrap());
+        // A glancing candidate (the face moving across the ball, early in this swing's window)
+        // may leave no shot in one model: only strikes both models make are compared.
+        let (Some(sa), Some(sb)) = (a.shot.as_ref(), b.shot.as_ref()) else {
+            continue;
+        };
+        if sa.smash_factor < 1.0 {
+            continue;
+        }
+        compared += 1;
         let rel = sb.ball_speed_mps / sa.ball_speed_mps - 1.0;
         // The momentum model strikes with the free 204 g head; in the volumetric run the head
         // stays on the rigid shaft held by the golfer's arm through the 0.5 ms contact, so the
@@ -59,6 +68,7 @@ fn volumetric_and_momentum_ball_speeds_agree_within_a_few_percent() {
             sa.ball_speed_mps
         );
     }
+    assert!(compared >= 2, "only {compared} candidates struck the ball");
 }
 
 #[test]
@@ -111,26 +121,35 @@ fn start_override_names_an_unknown_slot() {
 }
 
 #[test]
-fn table1_rigid_club_is_discarded_by_the_takeaway_dip_and_still_has_a_best_shot() {
+fn table1_rigid_club_strikes_the_ground_in_the_downswing_and_still_has_a_best_shot() {
+    // The golfer is calibrated with the flexible club (docs/golf-model.md section 10); with the
+    // rigid one the Table-1 downswing bottoms out far below the soled height, so every candidate
+    // that comes after that lowest point breaks the ground rule in the downswing, by more than
+    // 5 cm (measured 183 mm, docs/golf-model.md section 13).
     let d = drive(SwingModel::builtin().unwrap(), 16);
     let top = d.swing.metrics.top_of_backswing_s;
-    // Every candidate meets the ground rule in the takeaway (before the top): the clubhead dips
-    // below its soled address height there (docs/golf-model.md §7).
+    let lowest = d.swing.metrics.lowest_time_s;
     assert_eq!(d.candidates.len(), 16);
-    for c in &d.candidates {
-        match &c.discarded {
-            Some(Discard::GroundContact { depth_m, time_s }) => {
-                assert!(*time_s < top, "dip at {time_s} s, top at {top} s");
-                assert!(*depth_m > 0.05, "dip {depth_m} m");
-            }
-            other => panic!("expected ground contact, got {other:?}"),
-        }
+    let mut late = 0;
+    for c in d
+        .candidates
+        .iter()
+        .filter(|c| c.impact_time_s > lowest && c.shot.is_some())
+    {
+        late += 1;
+        let ground = c.broken.iter().find_map(|r| match r {
+            Discard::GroundContact { depth_m, time_s } => Some((*depth_m, *time_s)),
+            _ => None,
+        });
+        let (depth, time) = ground.unwrap_or_else(|| panic!("no ground contact: {c:?}"));
+        assert!(time > top && depth > 0.05, "{depth} m at {time} s");
     }
+    assert!(late > 0, "no candidate after the lowest point");
     assert!(matches!(d.discarded, Some(Discard::GroundContact { .. })));
     let best = d.winner().unwrap();
     let s = best.shot.as_ref().unwrap();
-    for c in &d.candidates {
-        assert!(c.shot.as_ref().unwrap().carry_m <= s.carry_m);
+    for c in d.candidates.iter().filter_map(|c| c.shot.as_ref()) {
+        assert!(c.carry_m <= s.carry_m);
     }
     // Momentum impact: the ball leaves at most (1 + e)/(1 + m_ball/m_head) times the face
     // centre's normal speed for a head whose effective mass at the face is at most its mass
@@ -148,15 +167,37 @@ fn table1_rigid_club_is_discarded_by_the_takeaway_dip_and_still_has_a_best_shot(
 }
 
 #[test]
-fn table1_flexible_club_never_brings_the_head_low_enough() {
-    // With the flexible shaft the Table-1 timings keep the face centre above a 4 in tee
-    // (the head-too-high rule; docs/golf-model.md, "The drive").
+fn table1_flexible_club_reaches_the_tee_and_is_discarded_by_the_ground_and_the_face() {
+    // The default drive (docs/golf-model.md, section 13): with the calibrated golfer the
+    // flexible club reaches a teed ball, and the candidates are discarded, first by the head's
+    // sinking in the takeaway (before the top; measured 18.9 mm below the soled height at
+    // 0.09 s), and every one also by the open face (measured spin axes of about +30 deg, past
+    // the 15 deg rule).
     let d = drive(SwingModel::builtin_flexible().unwrap(), 16);
-    assert!(d.candidates.is_empty() && d.best.is_none());
+    let top = d.swing.metrics.top_of_backswing_s;
+    assert_eq!(d.candidates.len(), 16);
     match d.discarded {
-        Some(Discard::HeadTooHigh { lowest_m }) => assert!(lowest_m > 0.021335 + 0.1016),
-        other => panic!("expected head_too_high, got {other:?}"),
+        Some(Discard::GroundContact { depth_m, time_s }) => {
+            assert!(time_s < top, "sinking at {time_s} s, top at {top} s");
+            assert!(
+                depth_m > fairway::golf::drive::GROUND_TOLERANCE_M,
+                "{depth_m}"
+            );
+        }
+        ref other => panic!("expected ground contact, got {other:?}"),
     }
+    let struck: Vec<_> = d.candidates.iter().filter(|c| c.shot.is_some()).collect();
+    assert!(!struck.is_empty());
+    for c in struck {
+        assert!(
+            c.broken
+                .iter()
+                .any(|r| matches!(r, Discard::Sidespin { spin_axis_deg } if *spin_axis_deg > 15.0)),
+            "{c:?}"
+        );
+    }
+    let best = d.winner().unwrap();
+    assert!((0.0..=0.1016).contains(&best.tee_height_m));
 }
 
 #[test]

@@ -142,14 +142,17 @@ fn table1_swing_is_a_golf_swing_and_is_reported_beside_the_paper() {
         m.lowest_speed_mps > 0.8 * m.peak_speed_mps,
         "the head is near its top speed at the bottom of the arc"
     );
-    // Address: the face centre starts where the posture parameters put it (0.03 m above the
-    // ground, golfer.toml `z_face_address`; the address formula ignores the face's toe and
-    // progression offsets, so allow 5 cm), at rest.
+    // Address: the face centre starts exactly where the posture puts it (golfer.toml
+    // `z_face_address`, the address wrist angle solved with the club's face offsets; 1e-9 m
+    // bounds the round-off of the chain of frames), at rest.
     let z = series(s, "head_pos.r_z");
     let v = series(s, "head_vel.speed");
+    let model = fairway::golf::swing::SwingModel::builtin().expect("golfer");
+    let c = model.compiled();
+    let z_address = c.default_parameters()[c.param_id("z_face_address").expect("param").index()];
     assert!(
-        (z[0] - 0.03).abs() < 0.05,
-        "face centre at address {}",
+        (z[0] - z_address).abs() < 1e-9,
+        "face centre at address {} (posed at {z_address})",
         z[0]
     );
     assert!(v[0].abs() < 1e-9);
@@ -255,5 +258,42 @@ fn fairway_swing_reports_a_bad_swing_file_with_its_line_and_exit_code_1() {
     assert!(
         err.contains("`W_off_back` = 0.9 is outside its bounds [0.4, 0.8]"),
         "{err}"
+    );
+}
+
+#[test]
+fn the_wrist_keeps_its_address_set_until_its_backswing_generator_switches_on() {
+    // The address hold (docs/golf-model.md, "The address hold"): the wrist is the one joint with
+    // no generator at address (W_on,back = 0.252 s); its muscles hold the club's set. Sized so
+    // the two wrists' isometric deviation strength, about 2 x 10 N*m [Delp1996], is reached
+    // 0.1 rad off the set: over the takeaway the wrist must stay within that 0.1 rad and the
+    // hold within that strength, or the hold is not a physiological one.
+    let s = table1_swing();
+    let t = &s.result.times;
+    let q = series(s, "j_wrist.q");
+    let tau = series(s, "hold_wrist.tau");
+    let w_on_back = 0.252; // models/golf/swings/table1.toml
+    let until = t.partition_point(|&x| x < w_on_back);
+    let drift = q[..until]
+        .iter()
+        .map(|x| (x - q[0]).abs())
+        .fold(0.0, f64::max);
+    let peak = tau[..until].iter().map(|x| x.abs()).fold(0.0, f64::max);
+    println!("wrist drift from its address set {drift:.4} rad, peak hold torque {peak:.2} N*m");
+    assert!(drift < 0.1, "the wrist leaves its set by {drift} rad");
+    assert!(
+        peak < 20.0,
+        "hold torque {peak} N*m beyond two wrists' strength"
+    );
+    // Released with the deactivation law: 0.3 s after the switch-on (7.5 tau_deact = 40 ms) the
+    // hold's level is e^-7.5 = 5.5e-4 (1e-6: the output time sits within a sample of 0.552 s).
+    let f = series(s, "hold_wrist.f");
+    let late = t.partition_point(|&x| x < w_on_back + 0.3);
+    let expected = (-(t[late] - w_on_back) / 0.040f64).exp();
+    assert!(
+        (f[late] - expected).abs() < 1e-6,
+        "hold level {} at {} s, expected {expected}",
+        f[late],
+        t[late]
     );
 }

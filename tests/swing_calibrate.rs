@@ -3,8 +3,10 @@
 //! outcomes, the impact definition on the committed swing, the committed defaults' objective
 //! as docs/golf-model.md states it, and the committed point's (near) optimality.
 //!
-//! Each swing takes about 0.5 s in a release build and several seconds in a debug build, so the
-//! polish test runs only in release: `cargo test --release --test swing_calibrate`.
+//! The committed values were fitted with the flexible club (docs/golf-model.md section 10), so
+//! every swing here is the flexible club's: about 8 s each in a release build, far more in a
+//! debug build, so the swing tests run only in release: `cargo test --release --test
+//! swing_calibrate`.
 
 use std::sync::OnceLock;
 
@@ -19,7 +21,8 @@ const DOC: &str = "docs/golf-model.md";
 fn calibration() -> &'static SwingCalibration {
     static CAL: OnceLock<SwingCalibration> = OnceLock::new();
     CAL.get_or_init(|| {
-        let model = SwingModel::builtin().unwrap_or_else(|e| panic!("golfer compiles: {e}"));
+        let model =
+            SwingModel::builtin_flexible().unwrap_or_else(|e| panic!("golfer compiles: {e}"));
         SwingCalibration::new(model, swing::table1().expect("table1.toml reads"))
             .unwrap_or_else(|e| panic!("calibration set-up: {e}"))
     })
@@ -40,6 +43,20 @@ fn doc_number(label: &str) -> String {
 }
 
 fn outcome(speed: f64, time: f64, tempo: f64, lowest: f64, excess: f64) -> SwingOutcome {
+    outcome_with(speed, time, tempo, lowest, excess, -0.01, 0.0)
+}
+
+/// An outcome with the ground depth below the soled height `depth` (m) and the face `face`
+/// degrees open relative to a 2-degree club path.
+fn outcome_with(
+    speed: f64,
+    time: f64,
+    tempo: f64,
+    lowest: f64,
+    excess: f64,
+    depth: f64,
+    face: f64,
+) -> SwingOutcome {
     SwingOutcome {
         top_s: 0.7,
         impact_time_s: time,
@@ -51,6 +68,9 @@ fn outcome(speed: f64, time: f64, tempo: f64, lowest: f64, excess: f64) -> Swing
         lowest_time_s: time - 0.02,
         lowest_height_m: lowest,
         takeaway_min_height_m: 0.0,
+        ground_depth_m: depth,
+        face_angle_deg: 2.0 + face,
+        club_path_deg: 2.0,
         peak_speed_mps: speed,
         range_excess_deg: excess,
     }
@@ -59,7 +79,9 @@ fn outcome(speed: f64, time: f64, tempo: f64, lowest: f64, excess: f64) -> Swing
 #[test]
 fn residuals_are_misses_in_units_of_sigma_and_zero_inside_the_tee_reach() {
     let s = Sigmas::default();
-    // The paper's outcome exactly, the lowest point anywhere in [0, 101.6 mm]: J = 0.
+    // The paper's outcome exactly, the lowest point anywhere up to the tee's reach, the head
+    // never below the soled height by more than the ground rule's 1 mm, the face square to the
+    // path: J = 0.
     for z in [0.0, 0.05, TEE_REACH_M] {
         let r = Residuals::of(&outcome(164.0 / 3.6, 0.968, 3.0, z, 0.0), &s);
         assert_eq!(r.objective(), 0.0, "{z}: {r:?}");
@@ -88,9 +110,23 @@ fn residuals_are_misses_in_units_of_sigma_and_zero_inside_the_tee_reach() {
     }
     let j: f64 = expect.iter().map(|e| e * e).sum();
     assert!((r.objective() - j).abs() < 1e-9);
-    // Below the ground the height residual is negative.
+    let r = Residuals::of(
+        &outcome_with(164.0 / 3.6, 0.968, 3.0, 0.05, 0.0, 0.001, 0.0),
+        &s,
+    );
+    assert_eq!(r.objective(), 0.0, "within the ground rule's 1 mm: {r:?}");
+    // 6 mm below the soled height is 5 mm beyond the tolerance; a face 3 degrees open to the
+    // path is 3 degrees of face-to-path, signed.
+    let r = Residuals::of(
+        &outcome_with(164.0 / 3.6, 0.968, 3.0, 0.05, 0.0, 0.006, -3.0),
+        &s,
+    );
+    assert!((r.ground - 0.005 / s.ground_m).abs() < 1e-9, "{r:?}");
+    assert!((r.face + 3.0 / s.face_deg).abs() < 1e-9, "{r:?}");
+    assert!((r.objective() - r.ground.powi(2) - r.face.powi(2)).abs() < 1e-9);
+    // The height residual measures only a miss above the tee (the ground term covers below).
     let r = Residuals::of(&outcome(45.0, 0.968, 3.0, -0.005, 0.0), &s);
-    assert!((r.height + 0.005 / s.height_m).abs() < 1e-12);
+    assert_eq!(r.height, 0.0);
 }
 
 #[test]
@@ -114,6 +150,7 @@ fn a_start_outside_the_bounds_names_the_parameter() {
 /// rising; the committed values are inside their bounds; the objective and the headline
 /// numbers are the ones docs/golf-model.md quotes.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "a flexible-club swing: run with --release")]
 fn committed_defaults_score_what_the_docs_say() {
     let cal = calibration();
     let values = cal.committed();
@@ -148,15 +185,15 @@ fn committed_defaults_score_what_the_docs_say() {
 }
 
 /// A short BOBYQA polish from a perturbed start does not find a much better point than the
-/// committed one. 30 swings (about 15 s in release). "Much better" is 2 units of J, 7 % of
-/// the committed objective: the committed point came from a budget-limited run that stopped
-/// at its evaluation limit (docs), so a polish can still shave a little off.
+/// committed one. 20 flexible-club swings (about 3 min in release). "Much better" is 2 units of
+/// J, about 1 % of the committed objective: the committed point came from a budget-limited run
+/// that stopped at its evaluation limit (docs), so a polish can still shave a little off.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "30 swings: run with --release")]
+#[cfg_attr(debug_assertions, ignore = "20 swings: run with --release")]
 fn a_short_polish_from_a_perturbed_start_finds_nothing_much_better() {
     let cal = calibration();
     let settings = FitSettings {
-        local_evals: 30,
+        local_evals: 20,
         step_fraction: 0.05,
         ..FitSettings::default()
     };

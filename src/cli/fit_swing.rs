@@ -37,6 +37,11 @@ pub struct FitSwingArgs {
     /// (the default start, which reproduces the committed values).
     #[arg(long)]
     start_committed: bool,
+    /// Club model file the golfer swings (as `fairway swing --club`). Default: the built-in
+    /// flexible club, models/golf/club_flexible.toml, the paper's club, with which the
+    /// committed values were fitted.
+    #[arg(long)]
+    club: Option<std::path::PathBuf>,
 }
 
 /// Runs `fairway fit-swing`.
@@ -51,7 +56,11 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
         global_evals: a.global_evals,
         ..FitSettings::default()
     };
-    let calibration = SwingCalibration::new(SwingModel::builtin()?, swing::table1()?)?;
+    let model = match &a.club {
+        Some(club) => SwingModel::new(None, Some(club))?,
+        None => SwingModel::builtin_flexible()?,
+    };
+    let calibration = SwingCalibration::new(model, swing::table1()?)?;
     let committed = calibration.committed();
     let before = calibration.evaluate(&committed)?;
     let fit = if a.no_fit {
@@ -106,11 +115,14 @@ fn text_report(
     outln!(
         out,
         "objective: ((v_imp - 164 km/h)/{} m/s)^2 + ((t_imp - 0.968 s)/{} s)^2 + ((tempo - 3)/{})^2 \
-         + (lowest point outside [0, 101.6 mm] / {} m)^2 + (joint-range excess / {} deg)^2",
+         + (lowest point above 101.6 mm / {} m)^2 + (sinking below the soled height beyond 1 mm / {} m)^2 \
+         + ((face angle - club path) / {} deg)^2 + (joint-range excess / {} deg)^2",
         s.speed_mps,
         s.time_s,
         s.tempo,
         s.height_m,
+        s.ground_m,
+        s.face_deg,
         s.range_deg
     );
     outln!(
@@ -213,7 +225,25 @@ fn text_report(
         &mut out,
         "lowest point height, mm",
         &|o| format!("{:.1}", o.lowest_height_m * 1e3),
-        "0..101.6",
+        "<= 101.6",
+    );
+    row(
+        &mut out,
+        "deepest below the soled height, mm",
+        &|o| format!("{:+.1}", o.ground_depth_m * 1e3),
+        "(<= 1)",
+    );
+    row(
+        &mut out,
+        "face angle at impact, deg",
+        &|o| format!("{:+.1}", o.face_angle_deg),
+        "-",
+    );
+    row(
+        &mut out,
+        "club path at impact, deg",
+        &|o| format!("{:+.1}", o.club_path_deg),
+        "-",
     );
     row(
         &mut out,
@@ -231,7 +261,7 @@ fn text_report(
         &mut out,
         "lowest point in the takeaway, mm",
         &|o| format!("{:.1}", o.takeaway_min_height_m * 1e3),
-        "(>= 0)",
+        "-",
     );
     row(
         &mut out,
@@ -263,6 +293,8 @@ fn text_report(
     rrow(&mut out, "time", &|r| r.time);
     rrow(&mut out, "tempo", &|r| r.tempo);
     rrow(&mut out, "lowest-point height", &|r| r.height);
+    rrow(&mut out, "ground", &|r| r.ground);
+    rrow(&mut out, "face to path", &|r| r.face);
     rrow(&mut out, "joint ranges", &|r| r.range);
     rrow(&mut out, "objective", &|r| r.objective());
     out

@@ -68,10 +68,14 @@ pub const DEFAULT_CANDIDATES: usize = 16;
 pub const SWING_T_END: f64 = 1.1;
 /// Spacing of the recorded swing, s (the candidates interpolate between samples: [`state`]).
 pub const SWING_DT: f64 = 1e-3;
-/// Ground rule: how far the face centre may sink below its height at address (where the club
-/// is soled on the ground) before the head counts as touching the ground, m \[P]: 1 mm, far above
-/// the integration error of a height (1e-8 relative) and below any real scuff.
+/// Ground rule: how far the face centre may sink below its soled height (the golfer's
+/// `z_face_soled`: the face centre's height when the sole rests on the ground) before the head
+/// counts as touching the ground, m \[P]: 1 mm, far above the integration error of a height
+/// (1e-8 relative) and below any real scuff.
 pub const GROUND_TOLERANCE_M: f64 = 1e-3;
+/// The golfer parameter the ground rule measures from: the face centre's height with the sole on
+/// the ground, m (models/golf/golfer.toml).
+pub const SOLED_HEIGHT_PARAMETER: &str = "z_face_soled";
 /// Body rule: the smallest horizontal distance of the face centre from the vertical through
 /// the hip-joint centre (the golfer model's origin) at impact, m \[P]: 0.5 m, about the pelvis's
 /// half width plus a forearm; the Table-1 swing strikes at about 0.8 m.
@@ -114,10 +118,10 @@ pub enum Discard {
         /// Lowest ball-centre height after the top, m.
         lowest_m: f64,
     },
-    /// The face centre sank more than [`GROUND_TOLERANCE_M`] below its address height before
-    /// the impact.
+    /// The face centre sank more than [`GROUND_TOLERANCE_M`] below its soled height (the sole
+    /// reached the ground) before the impact.
     GroundContact {
-        /// Deepest point below the address height, m (positive).
+        /// Deepest point below the soled height, m (positive).
         depth_m: f64,
         /// When, s.
         time_s: f64,
@@ -151,7 +155,7 @@ impl std::fmt::Display for Discard {
             ),
             Self::GroundContact { depth_m, time_s } => write!(
                 f,
-                "ground_contact: the face centre is {:.1} mm below its address height at {time_s:.3} s (tolerance {:.0} mm)",
+                "ground_contact: the face centre is {:.1} mm below its soled height at {time_s:.3} s (tolerance {:.0} mm)",
                 depth_m * 1e3,
                 GROUND_TOLERANCE_M * 1e3
             ),
@@ -364,6 +368,7 @@ impl Driver {
             .iter()
             .map(|f| f.r[2] + BALL_RADIUS_M * f.normal()[2])
             .collect();
+        let soled = self.soled_height(&p, &h);
         let t = &res.times;
         let start = t.partition_point(|&s| s < swing.metrics.top_of_backswing_s);
         let low = t
@@ -385,7 +390,7 @@ impl Driver {
         for tc in window::spread(&iv, opts.candidates) {
             let row = state::row_at(res, tc);
             let face = face_at(&row);
-            let ground = ground_contact(t, &h, tc);
+            let ground = ground_contact(t, &h, soled, tc);
             let strike = match opts.impact {
                 ImpactKind::Momentum => Strike::Momentum(&head),
                 ImpactKind::Volumetric => Strike::Volumetric {
@@ -521,6 +526,15 @@ impl Driver {
         Ok(self.flight.fly_with(launch, air, &set)?)
     }
 
+    /// The face centre's height with the club soled: the golfer's [`SOLED_HEIGHT_PARAMETER`],
+    /// or, for a golfer model without it, the height at address (`h[0]`: the club soled there).
+    fn soled_height(&self, p: &[f64], h: &[f64]) -> f64 {
+        self.swing
+            .compiled()
+            .param_id(SOLED_HEIGHT_PARAMETER)
+            .map_or(h[0], |k| p[k.index()])
+    }
+
     fn head_parameters(&self, p: &[f64]) -> Result<HeadParameters, DriveError> {
         let m = self.swing.compiled();
         let get = |name: &str| {
@@ -622,9 +636,8 @@ fn diag(x: f64) -> M3 {
 }
 
 /// The ground rule at impact time `tc`: the deepest sinking of the face centre below its
-/// address height (the first sample) before `tc`, if it exceeds [`GROUND_TOLERANCE_M`].
-fn ground_contact(t: &[f64], h: &[f64], tc: f64) -> Option<Discard> {
-    let h0 = *h.first()?;
+/// soled height `h0` before `tc`, if it exceeds [`GROUND_TOLERANCE_M`].
+fn ground_contact(t: &[f64], h: &[f64], h0: f64, tc: f64) -> Option<Discard> {
     let (k, depth) = t
         .iter()
         .zip(h)

@@ -18,13 +18,14 @@
 //! interpolated linearly between the 1 ms samples.
 //!
 //! # Objective
-//! `J = Σ_k (r_k)²` over five residuals ([`Residuals`]), each a multiple of its σ
+//! `J = Σ_k (r_k)²` over seven residuals ([`Residuals`]), each a multiple of its σ
 //! ([`Sigmas`]): impact speed − 164 km/h, impact time − 0.968 s, tempo − 3 (backswing : top to
-//! impact), the lowest point's distance outside [0, 101.6 mm] (zero inside: below the ground
-//! the head would hit it, above the tee's reach it would miss the ball), and how far the joints
-//! go outside their physiological ranges ([`JOINT_RANGES_DEG`]) before impact (zero inside).
-//! Because the lowest point is the minimum over the whole run after the top, a non-negative
-//! lowest point also means the head never goes below the ground in the downswing.
+//! impact), how far the lowest point passes above the tee's reach (101.6 mm; zero below it),
+//! how far the face centre sinks below its soled height before impact, the takeaway included
+//! (the drive's ground rule, [`crate::golf::drive::GROUND_TOLERANCE_M`] allowed; zero above),
+//! the face angle relative to the club path at impact (the drive's sidespin rule: a face
+//! square to the path gives no sidespin on a centred strike), and how far the joints go outside
+//! their physiological ranges ([`JOINT_RANGES_DEG`]) before impact (zero inside).
 //!
 //! # Procedure
 //! [`SwingCalibration::fit`]: [`crate::optimize::fit`] with optionally a short global CRS2-LM
@@ -39,6 +40,7 @@ use serde::Serialize;
 
 use crate::optimize::{self, Bound, OptimizeError};
 
+use super::drive::{angles, GROUND_TOLERANCE_M, SOLED_HEIGHT_PARAMETER};
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 use crate::sim::{FlatVarId, ParamId, ParamSet, ParamSetError};
 
@@ -102,9 +104,8 @@ pub const N_PARAMS: usize = 10;
 ///   golf-data §2.5;
 /// - `tau_act` 20-60 ms: around the verified τ_deact = 40 ms;
 /// - `spine_tilt` 32-45°: forward bend at a driver address (golf-data §9 proposes 40°);
-/// - `z_face_address` 20-40 mm: a driver soled behind the ball (its face centre about 30 mm
-///   above the sole), grounded or hovered by a centimetre. (The face's toe and progression
-///   offsets put the actual address height about 39 mm higher.)
+/// - `z_face_address` 30-40 mm: the face centre's height at address, from the club soled
+///   (`z_face_soled`, 30 mm) to hovered by a centimetre.
 pub const PARAMETERS: [SwingParam; N_PARAMS] = [
     SwingParam {
         name: "T_s",
@@ -153,7 +154,7 @@ pub const PARAMETERS: [SwingParam; N_PARAMS] = [
     },
     SwingParam {
         name: "z_face_address",
-        lower: 0.02,
+        lower: 0.03,
         upper: 0.04,
     },
 ];
@@ -182,7 +183,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Sigmas {
     /// Impact speed, m/s (0.5: the paper's 164 km/h is given to ±0.5 km/h = 0.14 m/s; the
-    /// rigid club here instead of the paper's flexible one is worth a few tenths more).
+    /// club model (its shaft's stiffness and damping are [P]) is worth a few tenths more).
     pub speed_mps: f64,
     /// Impact time, s (0.005: five output samples; the paper's impact instant depends on where
     /// its optimiser put the ball, a few ms either way).
@@ -191,8 +192,15 @@ pub struct Sigmas {
     /// bound it to ±0.25, whose uniform spread has σ = 0.25/√3 ≈ 0.15; the paper does not say
     /// how it times the top of the backswing).
     pub tempo: f64,
-    /// Lowest-point height outside the tee's reach, m (0.01: a centimetre).
+    /// Lowest-point height above the tee's reach, m (0.01: a centimetre).
     pub height_m: f64,
+    /// Sinking below the soled height beyond the ground rule's tolerance, m (0.002: the drive
+    /// discards any sinking beyond 1 mm, so a fit that leaves a millimetre or two has failed).
+    pub ground_m: f64,
+    /// Face angle relative to the club path at impact, degrees (2: on a centred strike the
+    /// spin axis tilts by roughly twice the face-to-path angle for a driver, so 2° keeps it
+    /// well inside the drive's 15° sidespin rule).
+    pub face_deg: f64,
     /// Joint excursion outside its range, degrees (0.5: half a degree, a hard limit).
     pub range_deg: f64,
 }
@@ -204,6 +212,8 @@ impl Default for Sigmas {
             time_s: 0.005,
             tempo: 0.15,
             height_m: 0.01,
+            ground_m: 0.002,
+            face_deg: 2.0,
             range_deg: 0.5,
         }
     }
@@ -233,6 +243,13 @@ pub struct SwingOutcome {
     pub lowest_height_m: f64,
     /// Lowest face-centre height from address to the top (the takeaway), m.
     pub takeaway_min_height_m: f64,
+    /// Deepest sinking of the face centre below its soled height from address to impact, m
+    /// (positive below; negative: the head stayed that far above).
+    pub ground_depth_m: f64,
+    /// Face angle at impact, degrees (+ open, docs/conventions.md).
+    pub face_angle_deg: f64,
+    /// Club path at impact, degrees (+ to the right).
+    pub club_path_deg: f64,
     /// Largest clubhead speed, m/s.
     pub peak_speed_mps: f64,
     /// Sum over the joints of each one's largest excursion outside [`JOINT_RANGES_DEG`] narrowed
@@ -249,23 +266,28 @@ pub struct Residuals {
     pub time: f64,
     /// (tempo − 3) / σ.
     pub tempo: f64,
-    /// Distance of the lowest point outside [0, 101.6 mm] / σ (signed: > 0 above the tee's
-    /// reach, < 0 below the ground).
+    /// Distance of the lowest point above the tee's reach (101.6 mm) / σ (≥ 0).
     pub height: f64,
+    /// Sinking below the soled height beyond the ground rule's tolerance / σ (≥ 0).
+    pub ground: f64,
+    /// (face angle − club path at impact) / σ.
+    pub face: f64,
     /// Joint-range excess / σ (≥ 0).
     pub range: f64,
 }
 
 impl Residuals {
-    /// The four residuals of `o` with `s`.
+    /// The residuals of `o` with `s`.
     pub fn of(o: &SwingOutcome, s: &Sigmas) -> Self {
-        let z = o.lowest_height_m;
-        let outside = (z - TEE_REACH_M).max(0.0) + z.min(0.0);
+        let above = (o.lowest_height_m - TEE_REACH_M).max(0.0);
+        let sunk = (o.ground_depth_m - GROUND_TOLERANCE_M).max(0.0);
         Self {
             speed: (o.impact_speed_mps - TARGET_IMPACT_SPEED_MPS) / s.speed_mps,
             time: (o.impact_time_s - TARGET_IMPACT_TIME_S) / s.time_s,
             tempo: (o.tempo - TARGET_TEMPO) / s.tempo,
-            height: outside / s.height_m,
+            height: above / s.height_m,
+            ground: sunk / s.ground_m,
+            face: (o.face_angle_deg - o.club_path_deg) / s.face_deg,
             range: o.range_excess_deg / s.range_deg,
         }
     }
@@ -276,6 +298,8 @@ impl Residuals {
             + self.time.powi(2)
             + self.tempo.powi(2)
             + self.height.powi(2)
+            + self.ground.powi(2)
+            + self.face.powi(2)
             + self.range.powi(2)
     }
 }
@@ -375,7 +399,9 @@ pub struct SwingCalibration {
     slots: Vec<ParamId>,
     head_z: usize,
     head_v: [usize; 3],
+    face_n: [usize; 3],
     joints: [usize; 6],
+    soled_m: f64,
 }
 
 impl SwingCalibration {
@@ -400,6 +426,17 @@ impl SwingCalibration {
             var("head_vel.v_y")?,
             var("head_vel.v_z")?,
         ];
+        let face_n = [
+            var("face_rot.R_11")?,
+            var("face_rot.R_12")?,
+            var("face_rot.R_13")?,
+        ];
+        let soled_m = c
+            .param_id(SOLED_HEIGHT_PARAMETER)
+            .map(|k| c.default_parameters()[k.index()])
+            .ok_or(SwingCalibrateError::MissingParameter {
+                name: SOLED_HEIGHT_PARAMETER,
+            })?;
         let mut joints = [0; 6];
         for (j, (name, _, _)) in joints.iter_mut().zip(JOINT_RANGES_DEG) {
             *j = var(name)?;
@@ -410,7 +447,9 @@ impl SwingCalibration {
             slots,
             head_z,
             head_v,
+            face_n,
             joints,
+            soled_m,
         })
     }
 
@@ -458,17 +497,24 @@ impl SwingCalibration {
             }
             None => (m.lowest_time_s, None),
         };
-        let v: [f64; 3] = match w {
-            Some((k, f)) => self
-                .head_v
-                .map(|j| row(k - 1, j) + f * (row(k, j) - row(k - 1, j))),
-            None => {
-                let k = low.min(t.len() - 1);
-                self.head_v.map(|j| row(k, j))
+        let at_impact = |cols: [usize; 3]| -> [f64; 3] {
+            match w {
+                Some((k, f)) => cols.map(|j| row(k - 1, j) + f * (row(k, j) - row(k - 1, j))),
+                None => {
+                    let k = low.min(t.len() - 1);
+                    cols.map(|j| row(k, j))
+                }
             }
         };
+        let v = at_impact(self.head_v);
+        let n = at_impact(self.face_n);
         let horizontal = v[0].hypot(v[1]);
         let until = t.partition_point(|&x| x <= time);
+        let ground_depth_m = self.soled_m
+            - z[..until.max(1)]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
         let range_excess_deg = self
             .joints
             .iter()
@@ -496,6 +542,9 @@ impl SwingCalibration {
             lowest_time_s: m.lowest_time_s,
             lowest_height_m: m.lowest_height_m,
             takeaway_min_height_m,
+            ground_depth_m,
+            face_angle_deg: angles::face_angle_deg(n),
+            club_path_deg: angles::club_path_deg(v),
             peak_speed_mps: m.peak_speed_mps,
             range_excess_deg,
         }
