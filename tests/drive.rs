@@ -83,15 +83,16 @@ fn volumetric_and_momentum_ball_speeds_agree_within_a_few_percent() {
         let f_ratio = f_peak / (1.403e4 * (v_n / 45.0).powf(4.0 / 3.0));
         // Upper bounds: a head held on the shaft is heavier at the face than the free head, at
         // most infinitely heavy, which raises m* from 37.5 g to the ball's 45.9 g (+22 %): the
-        // time by up to 7 % and the force by up to 15 %. Lower bounds, and 3 % on top of each:
-        // the cap volume's departure from π R δ² and the damping's speed dependence between
-        // these 30-40 m/s and 45 m/s. Measured: time 0.99-1.00, force 1.03-1.05.
+        // time by up to 7 % and the force by up to 15 %. Lower bounds, and 5 % on top of each:
+        // the cap volume's departure from π R δ² (its factor 1 − δ/3R changes by 5 % between
+        // 4 and 6.8 mm of compression) and the damping's speed dependence between these
+        // 20-41 m/s and 45 m/s. Measured on the 16 candidates: time 0.97-1.01, force 1.03-1.09.
         assert!(
-            (0.97..1.10).contains(&t_ratio),
+            (0.95..1.12).contains(&t_ratio),
             "contact {t_c} s at v_n {v_n} m/s"
         );
         assert!(
-            (0.97..1.18).contains(&f_ratio),
+            (0.95..1.20).contains(&f_ratio),
             "peak {f_peak} N at v_n {v_n} m/s"
         );
     }

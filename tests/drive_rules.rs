@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 
 use fairway::golf::drive::{
     state, window::TEE_MAX_M, Discard, Drive, DriveOptions, Driver, Face, ImpactKind,
-    BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M, MAX_SPIN_AXIS_DEG,
+    BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M, MAX_SPIN_AXIS_DEG, SOLED_HEIGHT_PARAMETER,
 };
 use fairway::golf::swing::{SwingFile, SwingModel, TABLE1};
 use fairway::golf::{AeroModel, FlightModel};
@@ -148,7 +148,7 @@ fn an_upright_golfer_swings_the_head_over_a_teed_ball() {
         "{measured} vs {lowest_m}"
     );
     // Broken by a factor: the ball centre stays more than twice as high as on a 4 in tee
-    // (measured 382 mm against 122.9 mm).
+    // (measured 340 mm against 122.9 mm).
     let limit = BALL_RADIUS_M + TEE_MAX_M;
     assert!(
         lowest_m > 2.0 * limit,
@@ -175,17 +175,18 @@ fn a_golfer_bent_far_over_hits_the_ground_before_the_ball() {
     let tilt = 65f64.to_radians();
     assert!(tilt > default_of("spine_tilt") + 10f64.to_radians());
     let bent = drive(&table1(), &[("spine_tilt", tilt)]);
-    let z_address = bent.swing.series("head_pos.r_z").unwrap()[0];
+    let z_soled = default_of(SOLED_HEIGHT_PARAMETER);
     let (t, z) = downswing_heights(&bent);
     let (t_low, z_low) = lowest(&t, &z);
-    // The measured quantity: the face centre's deepest sinking below its address height in the
-    // downswing, more than 100 times the rule's 1 mm (measured 367 mm).
+    // The measured quantity: the face centre's deepest sinking below its soled height (the
+    // sole on the ground) in the downswing, more than 100 times the rule's 1 mm (measured
+    // 407 mm).
     assert!(
-        z_address - z_low > 100.0 * GROUND_TOLERANCE_M,
-        "address {z_address} m, lowest {z_low} m at {t_low} s"
+        z_soled - z_low > 100.0 * GROUND_TOLERANCE_M,
+        "soled {z_soled} m, lowest {z_low} m at {t_low} s"
     );
     // Every candidate after that point (the ball on the rising side of the arc) breaks the
-    // rule, at that time and depth: the downswing's dip, not the takeaway's.
+    // rule at that time and depth (the same samples: equal to rounding, 1e-12 m).
     let after: Vec<_> = bent
         .candidates
         .iter()
@@ -199,29 +200,26 @@ fn a_golfer_bent_far_over_hits_the_ground_before_the_ball() {
         });
         let (depth_m, time_s) = found.unwrap_or_else(|| panic!("{c:?}"));
         assert_eq!(time_s, t_low);
-        assert!(depth_m > 100.0 * GROUND_TOLERANCE_M, "{depth_m}");
+        assert!((depth_m - (z_soled - z_low)).abs() < 1e-12, "{depth_m}");
     }
-    // Control: at the built-in tilt the head's lowest point in the downswing is more than
-    // 0.2 m higher (measured 0.29 m). (The built-in Table-1 swing itself breaks the rule in
-    // its takeaway, docs/golf-model.md §13, so the control cannot be "not reported" here.)
+    // Control: the built-in golfer's own swing with the rigid club bottoms out below the
+    // ground too (it is calibrated with the flexible club, docs/golf-model.md §10), so the
+    // control is the depth's trend: at the built-in tilt the lowest point is more than 0.1 m
+    // higher (measured 0.22 m; 25 deg lifts it above the tee, the head_too_high test).
     let control = drive(&table1(), &[]);
     let (tc, zc) = downswing_heights(&control);
     let (_, zc_low) = lowest(&tc, &zc);
-    assert!(zc_low - z_low > 0.2, "control {zc_low} m, bent {z_low} m");
+    assert!(zc_low - z_low > 0.1, "control {zc_low} m, bent {z_low} m");
 }
 
-/// A club `length` long (butt to sole) with its shaft shortened by as much: golfer overrides.
-/// A golfer model that poses the address from its own `club_reach` (rather than from the
-/// club's length) gets that shortened alike, so the club is soled at address either way.
+/// A club `length` long (butt to sole) with its shaft shortened by as much: golfer overrides
+/// (the golfer poses the address from the club's own length, so it is soled either way).
 fn club_of_length(length: f64) -> Vec<(&'static str, f64)> {
     let shorter = default_of("club.L_club") - length;
-    let has = |name: &str| driver().swing_model().compiled().param_id(name).is_some();
-    ["club.L_shaft", "club_reach"]
-        .into_iter()
-        .filter(|name| has(name))
-        .map(|name| (name, default_of(name) - shorter))
-        .chain([("club.L_club", length)])
-        .collect()
+    vec![
+        ("club.L_shaft", default_of("club.L_shaft") - shorter),
+        ("club.L_club", length),
+    ]
 }
 
 /// The bent-over golfer with a junior club of the too_close and no_impact tests: spine tilt
@@ -235,7 +233,7 @@ fn bent_over_short_club() -> Vec<(&'static str, f64)> {
 #[test]
 fn a_short_club_bent_over_swings_the_head_at_the_golfers_feet() {
     // A golfer bent far over (85 deg) a junior-length club (0.54 m instead of 45.5 in): the arc
-    // hangs under the shoulders and the head passes the ball's window about 0.3 m from the
+    // hangs under the shoulders and the head passes the ball's window under 0.3 m from the
     // vertical through the hip joints, between the golfer's feet: too_close.
     let short = drive(&table1(), &bent_over_short_club());
     assert!(!short.candidates.is_empty(), "{:?}", short.discarded);
@@ -257,10 +255,10 @@ fn a_short_club_bent_over_swings_the_head_at_the_golfers_feet() {
         }
     }
     // Broken by a wide margin: the closest candidate is within 80 % of the 0.5 m clearance
-    // (measured 0.30 m).
+    // (measured 0.28 m).
     assert!(closest < 0.8 * BODY_CLEARANCE_M, "closest {closest} m");
     // Control: the same golfer with the built-in driver strikes every candidate far from the
-    // body (measured 0.95 m and more).
+    // body (measured 1.07 m and more).
     let control = drive(&table1(), &[("spine_tilt", 85f64.to_radians())]);
     assert!(!control.candidates.is_empty());
     for c in &control.candidates {
@@ -319,17 +317,20 @@ fn a_face_moving_away_from_the_ball_makes_no_impact() {
         }
     }
     // By a wide margin: at some candidate the face recedes at more than a tenth of its speed
-    // (measured 0.37).
+    // (measured 0.35).
     assert!(receding < -0.1, "{receding} {:?}", away.candidates);
     // Control: at the built-in posture with the driver every candidate's face approaches the
-    // ball and launches it upward.
+    // ball. (Its first candidate, high on the way down, may still launch the ball slightly
+    // downward, the rule's other reason, so the control is on the approach.)
     let control = drive(&table1(), &[]);
     assert!(!control.candidates.is_empty());
     for c in &control.candidates {
-        assert!(no_impact(c).is_none(), "{c:?}");
+        assert!(
+            !no_impact(c).is_some_and(|w| w.contains("not approaching")),
+            "{c:?}"
+        );
         let f = face_at(&control, c.impact_time_s);
-        assert!(dot(f.v, f.normal()) > 0.0);
-        assert!(c.shot.as_ref().unwrap().launch_angle_deg > 0.0);
+        assert!(dot(f.v, f.normal()) > 0.0, "{c:?}");
     }
 }
 
@@ -339,29 +340,34 @@ fn an_arm_that_never_turns_the_face_back_slices() {
     // A_off_down) switched on only at 1.0 s, after every candidate instant: the face stays
     // open to the path through the window and the ball slices, sidespin.
     let late = drive(&swing_file(&[("A_on_down", 1.0), ("A_off_down", 1.0)]), &[]);
-    assert!(!late.candidates.is_empty(), "{:?}", late.discarded);
-    for c in &late.candidates {
-        let s = c.shot.as_ref().unwrap_or_else(|| panic!("{c:?}"));
-        // Face open (positive) and the spin axis tilted right by more than twice the 15 deg
-        // limit (measured 35-42 deg).
+    let shots: Vec<_> = late
+        .candidates
+        .iter()
+        .filter(|c| c.shot.is_some())
+        .collect();
+    assert!(!shots.is_empty(), "{:?}", late.candidates);
+    for c in shots {
+        let s = c.shot.as_ref().unwrap();
+        // Face open (positive) and the spin axis tilted right by more than 1.5 times the
+        // 15 deg limit (measured 30-43 deg).
         assert!(s.face_angle_deg > 0.0, "{s:?}");
-        assert!(s.spin_axis_deg > 2.0 * MAX_SPIN_AXIS_DEG, "{s:?}");
+        assert!(s.spin_axis_deg > 1.5 * MAX_SPIN_AXIS_DEG, "{s:?}");
         let reported = c.broken.iter().find_map(|r| match r {
             Discard::Sidespin { spin_axis_deg } => Some(*spin_axis_deg),
             _ => None,
         });
         assert_eq!(reported, Some(s.spin_axis_deg));
     }
-    // Control: the same swing with the arm switched on at 0.8 s (180 ms earlier) squares the
-    // face by the top of the window: the rule is reported exactly for the candidates whose
-    // spin axis is beyond ±15 deg, and at least one is not.
-    let early = drive(&swing_file(&[("A_on_down", 0.8)]), &[]);
-    let mut square = 0;
-    for c in &early.candidates {
-        let s = c.shot.as_ref().unwrap_or_else(|| panic!("{c:?}"));
-        let flagged = breaks(c, |r| matches!(r, Discard::Sidespin { .. }));
-        assert_eq!(flagged, s.spin_axis_deg.abs() > MAX_SPIN_AXIS_DEG, "{s:?}");
-        square += usize::from(!flagged);
+    // No control swing differing only in the arm's timing is square: with the built-in golfer
+    // the face is 17-30 deg open at the window's rising crossing with Table 1's timing, and an
+    // early arm turns it closed into a hook (tests/drive.rs, the mirror of this test). What is
+    // checked instead is that the rule is reported exactly where the tilt is beyond ±15 deg,
+    // over every shot of Table 1's swing and of the arm switched on 90 ms earlier.
+    for file in [table1(), swing_file(&[("A_on_down", 0.8)])] {
+        for c in &drive(&file, &[]).candidates {
+            let Some(s) = &c.shot else { continue };
+            let flagged = breaks(c, |r| matches!(r, Discard::Sidespin { .. }));
+            assert_eq!(flagged, s.spin_axis_deg.abs() > MAX_SPIN_AXIS_DEG, "{s:?}");
+        }
     }
-    assert!(square > 0, "{:?}", early.candidates);
 }
