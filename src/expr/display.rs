@@ -23,6 +23,14 @@
 //!
 //! The printer is iterative (an explicit work stack), so very deep expressions, such as long
 //! left-nested sums, cannot overflow the call stack.
+//!
+//! The text is the expression's *tree*: a node shared by several parents (the arena is a DAG)
+//! is printed at each use. After the reduction has substituted the solved unknowns, a quantity
+//! at the end of a kinematic chain (the contact's penetration of a ball on the flexible club's
+//! face, say) shares each joint's rotation among many products, and its tree grows
+//! exponentially with the chain's length: 9.7 GB of text for one condition of the flexible
+//! club's impact model. Messages therefore print with [`to_text_bounded`], which stops after a
+//! given length, so its cost is bounded by that length and the expression's depth.
 
 use super::arena::{BinaryOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
 
@@ -31,6 +39,28 @@ use super::arena::{BinaryOp, ExprArena, ExprId, IfKind, Node, Symbol, UnaryOp};
 /// `name` gives the text of each `Var` and `Param` symbol; `Der(v)` prints as
 /// `der(<name of Var(v)>)` and `Time` as `time`.
 pub fn to_text(arena: &ExprArena, e: ExprId, name: &dyn Fn(Symbol) -> String) -> String {
+    print(arena, e, name, usize::MAX)
+}
+
+/// Longest expression text in a message, bytes: [`to_text_bounded`] stops there. Longer than
+/// any condition or term written by hand in a model file, short enough to read in one line.
+pub const MESSAGE_TEXT_MAX: usize = 200;
+
+/// [`to_text`] for messages: the same text when it has at most `max_len` bytes; otherwise its
+/// first `max_len` bytes (cut at a character boundary) followed by `…`, which no longer parses.
+/// It stops printing there, so the cost is bounded even when the tree behind a shared
+/// expression is astronomically long (see the module docs).
+pub fn to_text_bounded(
+    arena: &ExprArena,
+    e: ExprId,
+    name: &dyn Fn(Symbol) -> String,
+    max_len: usize,
+) -> String {
+    print(arena, e, name, max_len)
+}
+
+/// The printer of [`to_text`], stopping (with `…`) once the text passes `max_len` bytes.
+fn print(arena: &ExprArena, e: ExprId, name: &dyn Fn(Symbol) -> String, max_len: usize) -> String {
     let mut out = String::new();
     let mut stack = vec![Item::Expr {
         id: e,
@@ -38,6 +68,9 @@ pub fn to_text(arena: &ExprArena, e: ExprId, name: &dyn Fn(Symbol) -> String) ->
         first: true,
     }];
     while let Some(item) = stack.pop() {
+        if out.len() > max_len {
+            break;
+        }
         match item {
             Item::Text(t) => out.push_str(t),
             Item::Owned(t) => out.push_str(&t),
@@ -56,6 +89,14 @@ pub fn to_text(arena: &ExprArena, e: ExprId, name: &dyn Fn(Symbol) -> String) ->
                 }
             }
         }
+    }
+    if out.len() > max_len {
+        let mut cut = max_len;
+        while !out.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        out.truncate(cut);
+        out.push('…');
     }
     out
 }
@@ -327,6 +368,36 @@ mod tests {
         assert!(!text.contains('('));
         let back = parse_expr(&text, &mut a, &mut resolve).unwrap();
         assert_eq!(back, acc);
+    }
+
+    #[test]
+    fn bounded_text_of_an_exponential_tree_stops_at_its_length() {
+        // e_{k+1} = sin(e_k) * cos(e_k): 61 nodes in the arena, a tree of 2^60 leaves, as a
+        // quantity at the end of a long kinematic chain is after the reduction's substitution.
+        let mut a = ExprArena::new();
+        let mut e = a.var(0);
+        for _ in 0..60 {
+            let s = a.unary(UnaryOp::Sin, e);
+            let c = a.unary(UnaryOp::Cos, e);
+            e = a.mul(s, c);
+        }
+        let text = to_text_bounded(&a, e, &name, MESSAGE_TEXT_MAX);
+        assert!(text.starts_with("sin(sin(sin("), "{text}");
+        assert!(text.ends_with('…'), "{text}");
+        assert_eq!(text.len(), MESSAGE_TEXT_MAX + '…'.len_utf8());
+        // A text within the bound is the unbounded text, which parses back.
+        let short = reprint("x + y * z");
+        let x = parse_expr("x + y * z", &mut a, &mut resolve).unwrap();
+        assert_eq!(to_text_bounded(&a, x, &name, short.len()), short);
+    }
+
+    #[test]
+    fn bounded_text_cuts_at_a_character_boundary() {
+        let mut a = ExprArena::new();
+        let x = a.var(0);
+        let wide = |_: Symbol| "αβγ".to_owned();
+        // "αβγ" is 6 bytes: a cut at 3 falls inside β and moves back to 2.
+        assert_eq!(to_text_bounded(&a, x, &wide, 3), "α…");
     }
 
     /// A random expression built directly with the arena constructors (every operator, both

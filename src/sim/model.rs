@@ -87,12 +87,10 @@ fn name_conditions(
     );
     for key @ (cmp, lhs, rhs) in conditions {
         let arena = sys.arena();
-        let text = format!(
-            "{} {} {}",
-            display::to_text(arena, lhs, &name),
-            cmp.symbol(),
-            display::to_text(arena, rhs, &name)
-        );
+        // Bounded: after the reduction a side can be a DAG whose tree is astronomically long
+        // (a penetration at the end of a kinematic chain; expr::display's module docs).
+        let side = |e| display::to_text_bounded(arena, e, &name, display::MESSAGE_TEXT_MAX);
+        let text = format!("{} {} {}", side(lhs), cmp.symbol(), side(rhs));
         let origin = sys
             .relations()
             .iter()
