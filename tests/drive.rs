@@ -4,13 +4,15 @@
 
 use std::path::Path;
 
+use fairway::golf::drive::volumetric::{Strike, GAP_M};
 use fairway::golf::drive::{
-    Discard, Drive, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_MASS_KG, RESTITUTION,
+    Discard, Drive, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_MASS_KG, BALL_RADIUS_M,
+    RESTITUTION, SWING_DT, SWING_T_END,
 };
-use fairway::golf::swing::{table1, SwingFile, SwingModel, CLUB_RIGID};
+use fairway::golf::swing::{table1, SwingFile, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
 use fairway::pipeline::{builtin_loader, compile_file_with, CompileOptions, RLC};
-use fairway::sim::{simulate_from, OptionsError, SimError, SimOptions};
+use fairway::sim::{simulate_from, OptionsError, SimError, SimOptions, SimResult};
 
 fn drive_file(driver: &Driver, file: &SwingFile, candidates: usize, impact: ImpactKind) -> Drive {
     let opts = DriveOptions {
@@ -231,4 +233,129 @@ fn cli_rejects_zero_candidates_and_an_unknown_impact_model() {
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
     }
+}
+
+#[test]
+fn flexible_club_impact_model_compiles() {
+    // Regression: this compile once took more than 24 GB (the text of the contact's conditions,
+    // printed as trees: expr::display). It now takes about 50 MB and 0.6 s.
+    let m = ImpactModel::new(Some(Path::new(CLUB_FLEXIBLE))).unwrap();
+    let slots: Vec<&str> = m.compiled().slots().iter().map(|(_, s)| s).collect();
+    // The golfer's 13 states, the beam's 8 joints (3 angles and 3 rates each), the ball's 13.
+    assert_eq!(m.compiled().n_states(), 13 + 48 + 1 + 13, "{slots:?}");
+    assert!(slots.contains(&"ball_joint.v_rel_x"));
+}
+
+/// The Table-1 swing with `club`, and a ball struck at the swing's lowest point by the impact
+/// model of tests/models/drive_impact_impulse.toml (drive_impact.toml plus the contact impulse
+/// as states), recorded every microsecond; and the head speed there.
+fn strike_from_swing(club: &str) -> (Strike, SimResult, f64) {
+    let club = Path::new(club);
+    let driver = Driver::new(
+        SwingModel::new(None, Some(club)).unwrap(),
+        FlightModel::new(AeroModel::Calibrated).unwrap(),
+    );
+    let model = driver.swing_model();
+    let extra = model.params();
+    let swing = model
+        .simulate(&table1().unwrap(), SWING_T_END, SWING_DT, &extra)
+        .unwrap();
+    let tc = swing.metrics.lowest_time_s;
+    let face = driver.face_at(&swing, tc).unwrap();
+    let n = face.normal();
+    let centre = std::array::from_fn(|i| face.r[i] + (BALL_RADIUS_M + GAP_M) * n[i]);
+    let row = fairway::golf::drive::state::row_at(&swing.result, tc);
+    let params = model.overrides(&swing.timings, &extra).unwrap().values();
+    let file = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/models/drive_impact_impulse.toml"
+    ));
+    let impact = ImpactModel::from_file(file, Some(club)).unwrap();
+    let (strike, rec) = impact
+        .strike_recorded(
+            (model.compiled(), &params),
+            (&swing.result.names, &row),
+            tc,
+            centre,
+            1e-6,
+        )
+        .unwrap();
+    (strike, rec, norm(face.v))
+}
+
+/// Checks the physics of a recorded strike: momentum against the contact impulse, the force
+/// at the end, contact time and peak force.
+fn check_strike(strike: &Strike, rec: &SimResult, head_speed: f64) {
+    let last = |n: &str| rec.final_value(n).unwrap();
+    let f_peak = rec
+        .series("contact.F_n")
+        .unwrap()
+        .into_iter()
+        .fold(0.0, f64::max);
+    let t_run = rec.times[rec.times.len() - 1] - rec.times[0];
+    let speed = norm(strike.velocity);
+    let p = BALL_MASS_KG * speed;
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        // The ball starts at rest: its momentum is the contact impulse plus gravity's
+        // (9.80665 m/s² over the run, 2.5e-4 N s against 3 N s). 1e-6 of the momentum bounds
+        // the integration error of two states integrated together at rtol 1e-7.
+        let gravity = if i == 2 {
+            -9.80665 * BALL_MASS_KG * t_run
+        } else {
+            0.0
+        };
+        let (m_v, j) = (
+            BALL_MASS_KG * strike.velocity[i],
+            last(&format!("J_{axis}")),
+        );
+        assert!(
+            (m_v - j - gravity).abs() < 1e-6 * p,
+            "axis {axis}: m v = {m_v} N s, contact impulse {j} N s"
+        );
+        // Equal and opposite on the face at every record: the component writes both loads
+        // from one force (round-off only).
+        let on_ball = rec.series(&format!("contact.frame_b.f_{axis}")).unwrap();
+        let on_face = rec.series(&format!("contact.frame_a.f_{axis}")).unwrap();
+        for (b, a) in on_ball.iter().zip(&on_face) {
+            assert!((a + b).abs() <= 1e-9 * f_peak, "{a} vs {b}");
+        }
+    }
+    // Released: zero force and a gap at the end.
+    assert_eq!(last("contact.F_n"), 0.0);
+    assert!(last("contact.delta") <= 0.0);
+    // The physical range of a driver impact (docs/components/contact.md, "Parameters"), as the
+    // rigid-head test of tests/contact.rs checks at 45 m/s (contact 0.4-0.5 ms, peak force
+    // 10-15 kN); the swings' heads are slower at their lowest points (42-44 m/s) and meet the
+    // ball off the face normal, which lengthens and softens the contact (measured: 0.48-0.51 ms,
+    // 10.4-12.9 kN), hence the wider band.
+    let contact = strike.contact_time_s();
+    eprintln!(
+        "head {head_speed:.2} m/s, ball {speed:.2} m/s, contact {:.3} ms, peak {:.2} kN, {} steps",
+        contact * 1e3,
+        f_peak / 1e3,
+        strike.steps
+    );
+    assert!((3.5e-4..=6e-4).contains(&contact), "contact {contact} s");
+    assert!((5e3..=1.6e4).contains(&f_peak), "peak {f_peak} N");
+    // The ball leaves faster than the head, slower than (1 + e) times it.
+    let smash = speed / head_speed;
+    assert!(smash > 1.0 && smash < 1.0 + RESTITUTION, "smash {smash}");
+}
+
+#[test]
+fn flexible_club_strike_from_the_swing_releases_the_ball_and_conserves_momentum() {
+    // The flexible Table-1 swing keeps the head too high for a teed ball, so the drive has no
+    // candidate; the strike API is called directly at the swing's lowest point.
+    let (strike, rec, v_head) = strike_from_swing(CLUB_FLEXIBLE);
+    check_strike(&strike, &rec, v_head);
+}
+
+#[test]
+fn rigid_club_strike_from_the_swing_releases_the_ball_and_conserves_momentum() {
+    let (strike, rec, v_head) = strike_from_swing(CLUB_RIGID);
+    check_strike(&strike, &rec, v_head);
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

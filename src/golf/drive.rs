@@ -521,6 +521,12 @@ impl Driver {
         Ok(self.flight.fly_with(launch, air, &set)?)
     }
 
+    /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).
+    pub fn face_at(&self, swing: &Swing, t: f64) -> Result<Face, DriveError> {
+        let cols = self.face_columns(swing)?;
+        Ok(face_of(&state::row_at(&swing.result, t), &cols))
+    }
+
     fn head_parameters(&self, p: &[f64]) -> Result<HeadParameters, DriveError> {
         let m = self.swing.compiled();
         let get = |name: &str| {

@@ -4,16 +4,20 @@
 //! The impact model extends the golfer, so its parameters and states have the swing's flat
 //! names: every settable parameter takes the swing's value and every integrator unknown that
 //! the swing recorded takes its value at the instant (sim::simulate_from); the ball starts at
-//! rest, [`GAP_M`] in front of the face centre along the normal, not spinning. The run lasts
-//! [`DURATION_S`]; the ball's velocity and spin at its end are the launch, after checking that
-//! the contact has released the ball (zero force, positive gap).
+//! rest, [`GAP_M`] in front of the face centre along the normal, not spinning. The run ends at
+//! the model's `release` event, where the ball leaves the face (at most [`DURATION_S`] after
+//! the placement); the ball's velocity and spin there are the launch.
+//!
+//! Tolerances ([`RTOL`], [`ATOL`], [`BALL_ATOL`], [`INITIAL_STEP_S`]): the launch is needed to
+//! about 1e-4 (a yard of carry is 4e-3 of it), not to the swing's 1e-8. docs/performance.md
+//! ("The drive") gives the measured effect of each on the Table-1 candidates.
 
 use std::path::Path;
 
 use crate::golf::impact::linalg::V3;
 use crate::golf::swing::{club_algebraic_atol, club_options, SwingError};
 use crate::pipeline::{builtin_loader, compile_file_with};
-use crate::sim::{simulate_from, CompiledModel, OutputTimes, SimOptions, VarSelection};
+use crate::sim::{simulate_from, CompiledModel, OutputTimes, SimOptions, SimResult, VarSelection};
 
 use super::DriveError;
 
@@ -22,9 +26,38 @@ pub const IMPACT_MODEL: &str = crate::pipeline::DRIVE_IMPACT.path;
 /// Initial gap between ball and face centre along the normal, m: the contact then starts by its
 /// event, a few microseconds into the run (docs/components/contact.md).
 pub const GAP_M: f64 = 1e-4;
-/// Simulated time from the placement, s: the contact lasts about 0.5 ms
-/// (docs/components/contact.md); 1 ms leaves the ball clear of the face.
+/// Longest simulated time from the placement, s: the contact lasts about 0.5 ms
+/// (docs/components/contact.md), so a ball not released by 1 ms is an error.
 pub const DURATION_S: f64 = 1e-3;
+/// Relative tolerance of the impact \[P]: 1e-7, against the swing's 1e-8. Measured on the 16
+/// Table-1 candidates against 1e-8: ball speed within 2e-6, spin within 7e-6 (relative), launch
+/// angle within 6e-5 deg, for 45 % fewer steps.
+pub const RTOL: f64 = 1e-7;
+/// Absolute tolerance of every unknown without its own (the swing's value, m, rad, m/s, rad/s).
+pub const ATOL: f64 = 1e-10;
+/// Absolute tolerance of the ball's velocity (m/s), angular velocity (rad/s) and orientation
+/// quaternion \[P]: 1e-6. They start at zero, where [`ATOL`] alone would demand 1e-10 m/s of a
+/// ball that leaves at 67 m/s and costs a third of the steps at the first touch; 1e-6 is
+/// 1.5e-8 of the launch speed and 3e-9 of its spin.
+pub const BALL_ATOL: f64 = 1e-6;
+/// First step the integrator tries, s \[P]: 0.1 µs, a five-thousandth of the contact; IDA's own
+/// estimate from the tolerances (about 1e-10 s) costs some twenty steps to grow from, at the
+/// start and again at the touch.
+pub const INITIAL_STEP_S: f64 = 1e-7;
+
+/// The ball's unknowns that take [`BALL_ATOL`].
+const BALL_SLOTS: [&str; 10] = [
+    "ball_joint.v_rel_x",
+    "ball_joint.v_rel_y",
+    "ball_joint.v_rel_z",
+    "ball_joint.w_rel_x",
+    "ball_joint.w_rel_y",
+    "ball_joint.w_rel_z",
+    "ball_joint.Q_0",
+    "ball_joint.Q_1",
+    "ball_joint.Q_2",
+    "ball_joint.Q_3",
+];
 
 /// The ball after the impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,13 +70,17 @@ pub struct Strike {
     pub position: V3,
     /// IDA steps the impact took.
     pub steps: u64,
+    /// When the ball first touched the face, s.
+    pub touch_s: f64,
+    /// When it left the face (the launch), s.
+    pub release_s: f64,
 }
 
-/// Whether an unknown of the impact model belongs to what it adds to the golfer.
-fn is_ball_part(slot: &str) -> bool {
-    ["ball_joint.", "ball.", "contact."]
-        .iter()
-        .any(|p| slot.starts_with(p))
+impl Strike {
+    /// How long the ball was on the face, s.
+    pub fn contact_time_s(&self) -> f64 {
+        self.release_s - self.touch_s
+    }
 }
 
 /// The compiled impact model.
@@ -88,10 +125,16 @@ impl ImpactModel {
     /// Compiles models/golf/drive_impact.toml with the club of `club` (as
     /// [`SwingModel::new`](crate::golf::swing::SwingModel::new) does).
     pub fn new(club: Option<&Path>) -> Result<Self, DriveError> {
+        Self::from_file(Path::new(IMPACT_MODEL), club)
+    }
+
+    /// Compiles the impact model of file `path`: one that extends `DriveImpact` (its ball,
+    /// contact and `touch` and `release` events), adding what it likes (the contact impulse as
+    /// states, say: tests/models/drive_impact_impulse.toml).
+    pub fn from_file(path: &Path, club: Option<&Path>) -> Result<Self, DriveError> {
         let loader = builtin_loader();
         let opts = club_options(&loader, club)?;
-        let (_, model) =
-            compile_file_with(&loader, Path::new(IMPACT_MODEL), &opts).map_err(SwingError::from)?;
+        let (_, model) = compile_file_with(&loader, path, &opts).map_err(SwingError::from)?;
         let vars = VARS
             .iter()
             .map(|n| {
@@ -101,7 +144,8 @@ impl ImpactModel {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let atol_of = club_algebraic_atol(&model, "club.");
+        let mut atol_of = club_algebraic_atol(&model, "club.");
+        atol_of.extend(BALL_SLOTS.iter().map(|&n| (n.to_string(), BALL_ATOL)));
         Ok(Self {
             model,
             atol_of,
@@ -132,13 +176,16 @@ impl ImpactModel {
             .enumerate()
             .map(|(j, n)| (n.as_str(), j))
             .collect();
+        let golfer: std::collections::HashSet<&str> =
+            swing_model.slots().iter().map(|(_, s)| s).collect();
         let mut slots = Vec::new();
         for (_, slot) in self.model.slots().iter() {
             match column.get(slot) {
                 Some(&j) => slots.push((slot.to_string(), j)),
-                // Only the ball and the contact are new; every other unknown must be the
-                // swing's (the model extends the golfer), or the start would be the address.
-                None if is_ball_part(slot) => {}
+                // What the impact model adds to the golfer (the ball, the contact) starts from
+                // its own start values; every unknown of the golfer must be in the recorded
+                // swing, or the start would be the address.
+                None if !golfer.contains(slot) => {}
                 None => {
                     return Err(DriveError::Missing {
                         kind: "variable",
@@ -155,11 +202,40 @@ impl ImpactModel {
     /// `tc`, columns `names`) with the swing's parameters `swing_params` of `swing_model`.
     pub fn strike(
         &self,
-        (swing_model, swing_params): (&CompiledModel, &[f64]),
-        (names, state): (&[String], &[f64]),
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
         tc: f64,
         centre: V3,
     ) -> Result<Strike, DriveError> {
+        let t_end = tc + DURATION_S;
+        let output = OutputTimes::Times(vec![t_end]);
+        let vars = VarSelection::Ids(self.vars.clone());
+        let (strike, _) = self.run(swing, state, (tc, centre), output, vars)?;
+        Ok(strike)
+    }
+
+    /// [`strike`](Self::strike), also recording every variable every `dt` from the placement
+    /// to the release (and before and after each event): the contact's history, for checks.
+    pub fn strike_recorded(
+        &self,
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
+        tc: f64,
+        centre: V3,
+        dt: f64,
+    ) -> Result<(Strike, SimResult), DriveError> {
+        let output = OutputTimes::Interval(dt);
+        self.run(swing, state, (tc, centre), output, VarSelection::All)
+    }
+
+    fn run(
+        &self,
+        (swing_model, swing_params): (&CompiledModel, &[f64]),
+        (names, state): (&[String], &[f64]),
+        (tc, centre): (f64, V3),
+        output: OutputTimes,
+        vars: VarSelection,
+    ) -> Result<(Strike, SimResult), DriveError> {
         let plan = match self.plan.get() {
             Some(plan) => plan,
             None => {
@@ -180,35 +256,49 @@ impl ImpactModel {
         for (axis, c) in ["x", "y", "z"].iter().zip(centre) {
             start.push((format!("ball_joint.r_rel_{axis}"), c));
         }
-        let t_end = tc + DURATION_S;
         let opts = SimOptions {
             t_start: tc,
-            t_end,
-            rtol: 1e-8,
-            atol: 1e-10,
+            t_end: tc + DURATION_S,
+            rtol: RTOL,
+            atol: ATOL,
             atol_of: self.atol_of.clone(),
-            output: OutputTimes::Times(vec![t_end]),
+            initial_step: Some(INITIAL_STEP_S),
+            output,
             algebraic_error_test: false,
-            vars: VarSelection::Ids(self.vars.clone()),
+            vars,
             ..SimOptions::default()
         };
         let res = simulate_from(&self.model, &p, &start, &opts).map_err(SwingError::from)?;
-        let last = res.rows.last().ok_or_else(|| DriveError::BadInput {
-            what: format!("the impact at {tc} s recorded nothing"),
-        })?;
-        let (f_n, delta) = (last[9], last[10]);
-        if f_n != 0.0 || delta > 0.0 {
+        let col = VARS.map(|n| res.column(n));
+        let event = |name: &str| res.events.iter().find(|e| e.name == name).map(|e| e.t);
+        let value = |row: &[f64], k: usize| col[k].map_or(f64::NAN, |j| row[j]);
+        let (Some(touch_s), Some(release_s), Some(last)) =
+            (event("touch"), event("release"), res.rows.last())
+        else {
+            let force = res.rows.last().map_or(f64::NAN, |r| value(r, 9));
             return Err(DriveError::BadInput {
                 what: format!(
-                    "the ball is still in contact {DURATION_S} s after the impact at {tc} s (force {f_n} N)"
+                    "the ball is not released within {DURATION_S} s of the impact at {tc} s (normal force at the end {force} N)"
+                ),
+            });
+        };
+        let v = |k: usize| value(last, k);
+        if v(9) != 0.0 {
+            return Err(DriveError::BadInput {
+                what: format!(
+                    "the contact force is {} N after the release at {release_s} s",
+                    v(9)
                 ),
             });
         }
-        Ok(Strike {
-            position: [last[0], last[1], last[2]],
-            velocity: [last[3], last[4], last[5]],
-            spin: [last[6], last[7], last[8]],
-            steps: res.stats.steps as u64,
-        })
+        let strike = Strike {
+            position: [v(0), v(1), v(2)],
+            velocity: [v(3), v(4), v(5)],
+            spin: [v(6), v(7), v(8)],
+            steps: res.stats.steps,
+            touch_s,
+            release_s,
+        };
+        Ok((strike, res))
     }
 }
