@@ -6,12 +6,19 @@
 //! club never brings the head low enough for a teed ball, so it has no candidates: swing only).
 //! Before timing, one drive of each prints the share of each phase (docs/performance.md
 //! records them). The models are compiled outside the timing loop.
+//!
+//! Group `impact`: one volumetric strike from each club's Table-1 swing at its lowest point
+//! (the flexible swing has no drive candidate, so this is its impact's cost), through
+//! `ImpactModel::strike` after the swing has been simulated once outside the loop.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fairway::golf::drive::{DriveOptions, Driver, ImpactKind};
+use fairway::golf::drive::volumetric::GAP_M;
+use fairway::golf::drive::{
+    state, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_RADIUS_M, SWING_DT, SWING_T_END,
+};
 use fairway::golf::swing::{table1, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
 
@@ -71,5 +78,49 @@ fn drive(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, drive);
+fn impact(c: &mut Criterion) {
+    let file = table1().expect("the built-in swing file reads");
+    let mut g = c.benchmark_group("impact");
+    g.sample_size(10);
+    for (name, club) in [("rigid", CLUB_RIGID), ("flexible", CLUB_FLEXIBLE)] {
+        let d = driver(club);
+        let model = d.swing_model();
+        let extra = model.params();
+        let swing = model
+            .simulate(&file, SWING_T_END, SWING_DT, &extra)
+            .expect("the swing runs");
+        let tc = swing.metrics.lowest_time_s;
+        let face = d.face_at(&swing, tc).expect("the face is recorded");
+        let n = face.normal();
+        let centre = std::array::from_fn(|i| face.r[i] + (BALL_RADIUS_M + GAP_M) * n[i]);
+        let row = state::row_at(&swing.result, tc);
+        let params = model
+            .overrides(&swing.timings, &extra)
+            .expect("the timings apply")
+            .values();
+        let impact = ImpactModel::new(Some(Path::new(club))).expect("the impact model compiles");
+        let strike = || {
+            impact
+                .strike(
+                    (model.compiled(), &params),
+                    (&swing.result.names, &row),
+                    tc,
+                    centre,
+                )
+                .expect("the strike runs")
+        };
+        let s = strike();
+        eprintln!(
+            "impact/{name}: {} IDA steps, contact {:.3} ms",
+            s.steps,
+            s.contact_time_s() * 1e3
+        );
+        g.bench_function(format!("lowest_point_{name}"), |b| {
+            b.iter(|| black_box(strike()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, drive, impact);
 criterion_main!(benches);
