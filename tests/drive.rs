@@ -241,7 +241,8 @@ fn flexible_club_impact_model_compiles() {
     // printed as trees: expr::display). It now takes about 50 MB and 0.6 s.
     let m = ImpactModel::new(Some(Path::new(CLUB_FLEXIBLE))).unwrap();
     let slots: Vec<&str> = m.compiled().slots().iter().map(|(_, s)| s).collect();
-    // The golfer's 13 states, the beam's 8 joints (3 angles and 3 rates each), the ball's 13.
+    // The golfer's 13 states, the beam's 8 joints (3 angles and 3 rates each) and its damping
+    // work W_loss, the ball's 13 (quaternion, angular velocity, position, velocity).
     assert_eq!(m.compiled().n_states(), 13 + 48 + 1 + 13, "{slots:?}");
     assert!(slots.contains(&"ball_joint.v_rel_x"));
 }
