@@ -2,13 +2,13 @@
 //! compiling): the swing from address, every candidate's impact and every candidate's flight,
 //! with the default 16 candidates. Three configurations: the rigid club with the volumetric
 //! impact (the golfer, club and ball simulated through each contact) and with the momentum
-//! impact, and the flexible club with the volumetric impact (the Table-1 swing with the flexible
-//! club never brings the head low enough for a teed ball, so it has no candidates: swing only).
+//! impact, and the flexible club with the volumetric impact (the default drive: 16 candidates,
+//! every one struck and flown, all discarded by the rules, docs/golf-model.md section 13).
 //! Before timing, one drive of each prints the share of each phase (docs/performance.md
 //! records them). The models are compiled outside the timing loop.
 //!
-//! Group `impact`: one volumetric strike from each club's Table-1 swing at its lowest point
-//! (the flexible swing has no drive candidate, so this is its impact's cost), through
+//! Group `impact`: one volumetric strike from each club's Table-1 swing at its lowest point,
+//! through
 //! `ImpactModel::strike` after the swing has been simulated once outside the loop.
 
 use std::hint::black_box;

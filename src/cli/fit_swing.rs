@@ -1,6 +1,7 @@
 //! `fairway fit-swing`: calibrate the golfer's unpublished [P] parameters so that the paper's
 //! Table-1 swing reproduces the paper's outcome (impact 0.968 s, 164 km/h, 3:1 tempo, the
-//! lowest point within a 4 in tee's reach), and print the residuals before and after.
+//! lowest point within a 4 in tee's reach) under the drive's ground and sidespin rules, with
+//! the flexible club by default, and print the residuals before and after.
 //!
 //! The procedure is `fairway::golf::swing_calibrate`; docs/golf-model.md ("Calibration against
 //! the paper's swing") shows this command's output and the values committed to
@@ -23,8 +24,9 @@ pub struct FitSwingArgs {
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
-    /// Swings the BOBYQA polish may simulate (each about 0.7 s in a release build); 0 skips the
-    /// polish (not both budgets 0: use --no-fit).
+    /// Swings the BOBYQA polish may simulate (each about 8 s with the flexible club, 0.5 s with
+    /// the rigid one, in a release build); 0 skips the polish (not both budgets 0: use
+    /// --no-fit).
     #[arg(long, default_value_t = FitSettings::default().local_evals)]
     evals: u32,
     /// Swings of an optional global CRS2-LM pass before the polish (default 0: none).
