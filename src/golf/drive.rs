@@ -488,7 +488,11 @@ impl Driver {
             } => {
                 let placed = add(face.r, scale(BALL_RADIUS_M + volumetric::GAP_M, n));
                 let s = model.strike((self.swing.compiled(), params), (names, row), tc, placed)?;
-                (s.velocity, s.spin, Some((s.contact_time_s, s.peak_force_n)))
+                (
+                    s.velocity,
+                    s.spin,
+                    Some((s.contact_time_s(), s.peak_force_n)),
+                )
             }
         };
         phases.impacts_s += clock.elapsed().as_secs_f64();
@@ -547,6 +551,12 @@ impl Driver {
             .compiled()
             .param_id(SOLED_HEIGHT_PARAMETER)
             .map_or(h[0], |k| p[k.index()])
+    }
+
+    /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).
+    pub fn face_at(&self, swing: &Swing, t: f64) -> Result<Face, DriveError> {
+        let cols = self.face_columns(swing)?;
+        Ok(face_of(&state::row_at(&swing.result, t), &cols))
     }
 
     fn head_parameters(&self, p: &[f64]) -> Result<HeadParameters, DriveError> {
