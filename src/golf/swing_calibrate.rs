@@ -183,7 +183,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Sigmas {
     /// Impact speed, m/s (0.5: the paper's 164 km/h is given to ±0.5 km/h = 0.14 m/s; the
-    /// club model (its shaft's stiffness and damping are [P]) is worth a few tenths more).
+    /// club model (its shaft's stiffness and damping are \[P]) is worth a few tenths more).
     pub speed_mps: f64,
     /// Impact time, s (0.005: five output samples; the paper's impact instant depends on where
     /// its optimiser put the ball, a few ms either way).
