@@ -22,13 +22,7 @@ use common::swing_series as series;
 /// The Table-1 swing, simulated once for all tests of this file (1.1 s: past the lowest point).
 fn table1_swing() -> &'static Swing {
     static SWING: OnceLock<Swing> = OnceLock::new();
-    SWING.get_or_init(|| {
-        let model = SwingModel::builtin().unwrap_or_else(|e| panic!("golfer compiles: {e}"));
-        let file = swing::table1().expect("table1.toml reads");
-        model
-            .simulate(&file, 1.1, 1e-3, &model.params())
-            .unwrap_or_else(|e| panic!("Table-1 swing simulates: {e}"))
-    })
+    SWING.get_or_init(|| common::simulate_table1(SwingModel::builtin(), "the golfer"))
 }
 
 #[test]
@@ -147,7 +141,7 @@ fn table1_swing_is_a_golf_swing_and_is_reported_beside_the_paper() {
     // bounds the round-off of the chain of frames), at rest.
     let z = series(s, "head_pos.r_z");
     let v = series(s, "head_vel.speed");
-    let model = fairway::golf::swing::SwingModel::builtin().expect("golfer");
+    let model = SwingModel::builtin().expect("golfer");
     let c = model.compiled();
     let z_address = c.default_parameters()[c.param_id("z_face_address").expect("param").index()];
     assert!(

@@ -16,12 +16,10 @@ use fairway::golf::swing::{self, Swing, SwingModel};
 fn flexible_swing() -> &'static Swing {
     static SWING: OnceLock<Swing> = OnceLock::new();
     SWING.get_or_init(|| {
-        let model = SwingModel::builtin_flexible()
-            .unwrap_or_else(|e| panic!("golfer with the flexible club compiles: {e}"));
-        let file = swing::table1().expect("table1.toml reads");
-        model
-            .simulate(&file, 1.1, 1e-3, &model.params())
-            .unwrap_or_else(|e| panic!("Table-1 swing with the flexible club simulates: {e}"))
+        common::simulate_table1(
+            SwingModel::builtin_flexible(),
+            "the golfer with the flexible club",
+        )
     })
 }
 

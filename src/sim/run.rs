@@ -22,17 +22,7 @@ pub fn simulate(
     p: &[f64],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    let mut sink = MemorySink::default();
-    let run = simulate_into(model, p, opts, &mut sink)?;
-    Ok(SimResult {
-        names: sink.names,
-        times: sink.times,
-        rows: sink.rows,
-        events: run.events,
-        stats: run.stats,
-        solver: run.solver,
-        stopped_by: run.stopped_by,
-    })
+    simulate_from(model, p, &[], opts)
 }
 
 /// Simulates `model` with parameter vector `p`, handing each recorded row to `sink` as the

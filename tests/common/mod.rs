@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use fairway::format::{Loader, ModelFile};
-use fairway::golf::swing::Swing;
+use fairway::golf::swing::{self, Swing, SwingModel};
 use fairway::golf::swing_calibrate::JOINT_RANGES_DEG;
 use fairway::pipeline::compile_file;
 use fairway::sim::{CompiledModel, OutputTimes, SimOptions, SimResult, SolverChoice};
@@ -84,6 +84,16 @@ pub fn assert_abs(what: &str, actual: f64, expected: f64, abs: f64) {
         e <= abs,
         "{what}: got {actual:.15e}, expected {expected:.15e} (error {e:.3e} > {abs:.1e})"
     );
+}
+
+/// The Table-1 swing of `model` from address to 1.1 s (past the lowest point), recorded every
+/// 1 ms, failing the test (naming `what`) if it does not compile or simulate.
+pub fn simulate_table1(model: Result<SwingModel, swing::SwingError>, what: &str) -> Swing {
+    let model = model.unwrap_or_else(|e| panic!("{what} compiles: {e}"));
+    let file = swing::table1().expect("table1.toml reads");
+    model
+        .simulate(&file, 1.1, 1e-3, &model.params())
+        .unwrap_or_else(|e| panic!("Table-1 swing with {what} simulates: {e}"))
 }
 
 /// The recorded series of a swing's variable, failing the test if there is none.
