@@ -255,6 +255,10 @@ fn fairway_swing_reports_a_bad_swing_file_with_its_line_and_exit_code_1() {
     );
 }
 
+/// The generators' deactivation time constant, s: 40 ms [McNally2018] §2.3 (golfer.toml
+/// `tau_deact`), which the address hold releases with.
+const TAU_DEACT_S: f64 = 0.040;
+
 #[test]
 fn the_wrist_keeps_its_address_set_until_its_backswing_generator_switches_on() {
     // The address hold (docs/golf-model.md, "The address hold"): the wrist is the one joint with
@@ -266,7 +270,7 @@ fn the_wrist_keeps_its_address_set_until_its_backswing_generator_switches_on() {
     let t = &s.result.times;
     let q = series(s, "j_wrist.q");
     let tau = series(s, "hold_wrist.tau");
-    let w_on_back = 0.252; // models/golf/swings/table1.toml
+    let w_on_back = s.timings.wrist.back.on; // Table 1: 0.252 s
     let until = t.partition_point(|&x| x < w_on_back);
     let drift = q[..until]
         .iter()
@@ -283,7 +287,7 @@ fn the_wrist_keeps_its_address_set_until_its_backswing_generator_switches_on() {
     // hold's level is e^-7.5 = 5.5e-4 (1e-6: the output time sits within a sample of 0.552 s).
     let f = series(s, "hold_wrist.f");
     let late = t.partition_point(|&x| x < w_on_back + 0.3);
-    let expected = (-(t[late] - w_on_back) / 0.040f64).exp();
+    let expected = (-(t[late] - w_on_back) / TAU_DEACT_S).exp();
     assert!(
         (f[late] - expected).abs() < 1e-6,
         "hold level {} at {} s, expected {expected}",
