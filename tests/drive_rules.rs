@@ -10,8 +10,8 @@
 use std::sync::OnceLock;
 
 use fairway::golf::drive::{
-    state, window::TEE_MAX_M, Discard, Drive, DriveOptions, Driver, Face, ImpactKind,
-    BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M, MAX_SPIN_AXIS_DEG, SOLED_HEIGHT_PARAMETER,
+    ground, state, window::TEE_MAX_M, Discard, Drive, DriveOptions, Driver, Face, ImpactKind,
+    BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M, MAX_SPIN_AXIS_DEG,
 };
 use fairway::golf::swing::{SwingFile, SwingModel, TABLE1};
 use fairway::golf::{AeroModel, FlightModel};
@@ -167,30 +167,47 @@ fn an_upright_golfer_swings_the_head_over_a_teed_ball() {
     ));
 }
 
+/// The deepest penetration of the sole into the turf after it first rose [`ground::LIFT_OFF_M`]
+/// clear of it, and its time: what the ground rule reads, taken here from the recorded contact.
+fn deepest_strike(d: &Drive) -> (f64, f64) {
+    let res = &d.swing.result;
+    let delta = d.swing.series(ground::TURF_PENETRATION_VAR).unwrap();
+    let lift = delta
+        .iter()
+        .position(|&x| -x > ground::LIFT_OFF_M)
+        .expect("the sole lifts off");
+    (lift..delta.len())
+        .map(|k| (delta[k], res.times[k]))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap()
+}
+
 #[test]
 fn a_golfer_bent_far_over_hits_the_ground_before_the_ball() {
     // Bent further over (65 deg), the same golfer brings the shoulders lower and the swing's
-    // straightened arm and club drive the head deep under the ground at the bottom of the arc,
-    // before it rises to a teed ball: a fat shot, ground_contact in the downswing.
+    // straightened arm and club drive the head into the turf at the bottom of the arc, before
+    // it rises to a teed ball: a fat shot, ground_contact in the downswing.
     let tilt = 65f64.to_radians();
     assert!(tilt > default_of("spine_tilt") + 10f64.to_radians());
     let bent = drive(&table1(), &[("spine_tilt", tilt)]);
-    let z_soled = default_of(SOLED_HEIGHT_PARAMETER);
-    let (t, z) = downswing_heights(&bent);
-    let (t_low, z_low) = lowest(&t, &z);
-    // The measured quantity: the face centre's deepest sinking below its soled height (the
-    // sole on the ground) in the downswing, more than 100 times the rule's 1 mm (measured
-    // 407 mm).
+    let (depth, t_strike) = deepest_strike(&bent);
+    // The measured quantity: the sole's deepest penetration into the turf after lift-off, in
+    // the downswing, beyond five times the rule's 1 mm (the turf stops the head: the
+    // penetration is what its stiffness allows against the swing's momentum; measured 9.5 mm).
     assert!(
-        z_soled - z_low > 100.0 * GROUND_TOLERANCE_M,
-        "soled {z_soled} m, lowest {z_low} m at {t_low} s"
+        depth > 5.0 * GROUND_TOLERANCE_M,
+        "deepest {depth} m at {t_strike} s"
     );
-    // Every candidate after that point (the ball on the rising side of the arc) breaks the
-    // rule at that time and depth (the same samples: equal to rounding, 1e-12 m).
+    assert!(
+        t_strike > bent.swing.metrics.top_of_backswing_s,
+        "{t_strike}"
+    );
+    // Every candidate after that instant (the ball on the rising side of the arc) breaks the
+    // rule at that time and depth (the same samples, equal to rounding: 1e-12 m).
     let after: Vec<_> = bent
         .candidates
         .iter()
-        .filter(|c| c.impact_time_s > t_low)
+        .filter(|c| c.impact_time_s > t_strike)
         .collect();
     assert!(!after.is_empty(), "{:?}", bent.candidates);
     for c in after {
@@ -199,17 +216,43 @@ fn a_golfer_bent_far_over_hits_the_ground_before_the_ball() {
             _ => None,
         });
         let (depth_m, time_s) = found.unwrap_or_else(|| panic!("{c:?}"));
-        assert_eq!(time_s, t_low);
-        assert!((depth_m - (z_soled - z_low)).abs() < 1e-12, "{depth_m}");
+        assert_eq!(time_s, t_strike);
+        assert!((depth_m - depth).abs() < 1e-12, "{depth_m}");
     }
-    // Control: the built-in golfer's own swing with the rigid club bottoms out below the
-    // ground too (it is calibrated with the flexible club, docs/golf-model.md §10), so the
-    // control is the depth's trend: at the built-in tilt the lowest point is more than 0.1 m
-    // higher (measured 0.22 m; 25 deg lifts it above the tee, the head_too_high test).
-    let control = drive(&table1(), &[]);
-    let (tc, zc) = downswing_heights(&control);
-    let (_, zc_low) = lowest(&tc, &zc);
-    assert!(zc_low - z_low > 0.1, "control {zc_low} m, bent {z_low} m");
+}
+
+#[test]
+fn a_soled_takeaway_rests_on_the_turf_without_counting_as_a_strike() {
+    // At address the sole rests on the turf (the golfer's sole_clearance is 0 unless
+    // calibrated otherwise); in the takeaway it presses and slides on it until the hands lift
+    // the club. That is not the head coming down onto the ground: no candidate may report a
+    // strike before the sole first lifts off.
+    let d = drive(&table1(), &[("sole_clearance", 0.0)]);
+    let delta = d.swing.series(ground::TURF_PENETRATION_VAR).unwrap();
+    let t = &d.swing.result.times;
+    let lift = delta
+        .iter()
+        .position(|&x| -x > ground::LIFT_OFF_M)
+        .expect("the sole lifts off");
+    // The sole is on the turf at address (touching to rounding, 1e-9 m) and pressed into it in
+    // the takeaway by the club's weight: measured about 0.9 mm, within the rule's tolerance
+    // and more than a tenth of it.
+    assert!(delta[0].abs() < 1e-9, "{}", delta[0]);
+    let resting = delta[..lift]
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        resting > 0.1 * GROUND_TOLERANCE_M,
+        "resting depth {resting} m"
+    );
+    for c in &d.candidates {
+        for r in &c.broken {
+            if let Discard::GroundContact { time_s, .. } = r {
+                assert!(*time_s > t[lift], "{c:?}");
+            }
+        }
+    }
 }
 
 /// A club `length` long (butt to sole) with its shaft shortened by as much: golfer overrides
@@ -257,8 +300,9 @@ fn a_short_club_bent_over_swings_the_head_at_the_golfers_feet() {
     // Broken by a wide margin: the closest candidate is within 80 % of the 0.5 m clearance
     // (measured 0.28 m).
     assert!(closest < 0.8 * BODY_CLEARANCE_M, "closest {closest} m");
-    // Control: the same golfer with the built-in driver strikes every candidate far from the
-    // body (measured 1.07 m and more).
+    // Control: the same golfer with the built-in driver strikes every candidate clear of the
+    // body (measured 0.63 m and more: its head strikes the turf at the bottom of the arc and
+    // bounces, which the ground rule discards, but not nearer the body).
     let control = drive(&table1(), &[("spine_tilt", 85f64.to_radians())]);
     assert!(!control.candidates.is_empty());
     for c in &control.candidates {
@@ -267,7 +311,7 @@ fn a_short_club_bent_over_swings_the_head_at_the_golfers_feet() {
             "{c:?}"
         );
         let r = face_at(&control, c.impact_time_s).r;
-        assert!(r[0].hypot(r[1]) > BODY_CLEARANCE_M + 0.2, "{c:?}");
+        assert!(r[0].hypot(r[1]) > BODY_CLEARANCE_M + 0.1, "{c:?}");
     }
 }
 

@@ -44,11 +44,15 @@ fn work_of_the_joint_torques_equals_the_change_of_mechanical_energy() {
         "the swing does real work: {} J",
         m.energy_change_j
     );
-    // Independent check of the last record: the same balance from the recorded columns.
+    // Independent check of the last record: the same balance from the recorded columns, with
+    // the energy the turf under the sole took (W_loss: zero dissipation in the rigid club).
     let w = series(s, "W_joints");
     let e = series(s, "E_mech");
+    let loss = series(s, "W_loss");
+    let turf = series(s, "W_turf");
     let last = w.len() - 1;
-    assert!((w[last] - (e[last] - e[0])).abs() < 1e-6 * m.energy_change_j);
+    assert_eq!(loss[last], turf[last]);
+    assert!((w[last] - (e[last] - e[0]) - loss[last]).abs() < 1e-6 * m.energy_change_j);
 }
 
 // The physiological ranges (`golf::swing_calibrate::JOINT_RANGES_DEG`, asserted by
@@ -136,18 +140,26 @@ fn table1_swing_is_a_golf_swing_and_is_reported_beside_the_paper() {
         m.lowest_speed_mps > 0.8 * m.peak_speed_mps,
         "the head is near its top speed at the bottom of the arc"
     );
-    // Address: the face centre starts exactly where the posture puts it (golfer.toml
-    // `z_face_address`, the address wrist angle solved with the club's face offsets; 1e-9 m
-    // bounds the round-off of the chain of frames), at rest.
+    // Address: the sole's lowest point starts exactly `sole_clearance` above the turf (the
+    // address wrist angle solved with the club's sole geometry, golfer.toml) and the face
+    // centre at the `z_face_address` that follows from it (1e-9 m bounds the round-off of the
+    // chain of frames), at rest.
     let z = series(s, "head_pos.r_z");
     let v = series(s, "head_vel.speed");
+    let gap = series(s, "turf.delta");
     let model = SwingModel::builtin().expect("golfer");
     let c = model.compiled();
-    let z_address = c.default_parameters()[c.param_id("z_face_address").expect("param").index()];
+    let param = |name: &str| c.default_parameters()[c.param_id(name).expect("param").index()];
+    let (z_address, clearance) = (param("z_face_address"), param("sole_clearance"));
     assert!(
         (z[0] - z_address).abs() < 1e-9,
         "face centre at address {} (posed at {z_address})",
         z[0]
+    );
+    assert!(
+        (-gap[0] - clearance).abs() < 1e-9,
+        "sole {} m above the turf at address (posed at {clearance})",
+        -gap[0]
     );
     assert!(v[0].abs() < 1e-9);
 }

@@ -94,12 +94,13 @@ pub fn run(a: &FitSwingArgs) -> Result<(), Failure> {
     }
 }
 
-/// A value in the unit the docs use (degrees for the spine tilt, ms for τ_act, mm for heights).
+/// A value in the unit the docs use (degrees for angles, ms for τ_act, mm for heights).
 fn shown(name: &str, v: f64) -> (f64, &'static str) {
     match name {
         "spine_tilt" => (v.to_degrees(), "deg"),
         "tau_act" => (v * 1e3, "ms"),
-        "z_face_address" => (v * 1e3, "mm"),
+        "sole_clearance" => (v * 1e3, "mm"),
+        "pas_arm_lim" | "pas_trunk_lim" => (v.to_degrees(), "deg"),
         "Gamma" => (v, ""),
         n if n.starts_with("wmax") => (v, "rad/s"),
         _ => (v, "N*m"),
@@ -117,7 +118,7 @@ fn text_report(
     outln!(
         out,
         "objective: ((v_imp - 164 km/h)/{} m/s)^2 + ((t_imp - 0.968 s)/{} s)^2 + ((tempo - 3)/{})^2 \
-         + (lowest point above 101.6 mm / {} m)^2 + (sinking below the soled height beyond 1 mm / {} m)^2 \
+         + (lowest point above 101.6 mm / {} m)^2 + (ground strike deeper than 1 mm / {} m)^2 \
          + ((face angle - club path) / {} deg)^2 + (joint-range excess / {} deg)^2",
         s.speed_mps,
         s.time_s,
@@ -144,8 +145,10 @@ fn text_report(
             || "-".to_string(),
             |(f, _)| format!("{:.4}", shown(p.name, f.values[i]).0),
         );
-        let (lo, _) = shown(p.name, p.lower);
-        let (hi, _) = shown(p.name, p.upper);
+        // Bounds to 4 decimals without trailing zeros (the arm's 1.1 rad shows as 63.0254 deg).
+        let round = |x: f64| (x * 1e4).round() / 1e4;
+        let lo = round(shown(p.name, p.lower).0);
+        let hi = round(shown(p.name, p.upper).0);
         outln!(
             out,
             "  {:<15} {:>10.4} {:>10}   [{lo}, {hi}] {unit}",
@@ -231,7 +234,7 @@ fn text_report(
     );
     row(
         &mut out,
-        "deepest below the soled height, mm",
+        "deepest ground strike, mm (- clear)",
         &|o| format!("{:+.1}", o.ground_depth_m * 1e3),
         "(<= 1)",
     );

@@ -145,7 +145,7 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
         );
         outln!(
             out,
-            "  energy balance error {:.2e} (of {:.1} J; {:.3} J dissipated in the club)",
+            "  energy balance error {:.2e} (of {:.1} J; {:.3} J dissipated in the club and the turf)",
             m.energy_balance_error,
             m.energy_change_j,
             m.club_loss_j

@@ -4,13 +4,15 @@
 //! [`Driver::drive`] simulates the swing once, finds the instants at which a teed ball can meet
 //! the face centre ([`window`]), strikes a ball at rest touching the face centre at each of `N`
 //! of them, flies each launch and keeps the longest carry among the candidates that no discard
-//! rule ([`Discard`]) rejects. Files: [`window`] (candidate instants), [`state`] (the recorded
-//! swing at an instant, the head as a rigid body), [`angles`] (launch-monitor numbers).
+//! rule ([`Discard`]) rejects. Files: [`window`] (candidate instants), [`ground`] (the ground
+//! rule), [`state`] (the recorded swing at an instant, the head as a rigid body), [`angles`]
+//! (launch-monitor numbers).
 //!
 //! Impact model: the momentum (rigid free-body) model of golf::impact (e = 0.83, the head's full
 //! inertia, friction 0.35), applied to the ball and the club head at the candidate instant.
 
 pub mod angles;
+pub mod ground;
 pub mod state;
 pub mod volumetric;
 pub mod window;
@@ -26,6 +28,7 @@ use crate::golf::swing::{Swing, SwingError, SwingFile, SwingModel};
 use crate::sim::ParamSet;
 
 pub use angles::{launch_numbers, LaunchNumbers};
+pub use ground::{GROUND_TOLERANCE_M, LIFT_OFF_M};
 pub use state::Face;
 pub use volumetric::ImpactModel;
 
@@ -68,14 +71,6 @@ pub const DEFAULT_CANDIDATES: usize = 16;
 pub const SWING_T_END: f64 = 1.1;
 /// Spacing of the recorded swing, s (the candidates interpolate between samples: [`state`]).
 pub const SWING_DT: f64 = 1e-3;
-/// Ground rule: how far the face centre may sink below its soled height (the golfer's
-/// `z_face_soled`: the face centre's height when the sole rests on the ground) before the head
-/// counts as touching the ground, m \[P]: 1 mm, far above the integration error of a height
-/// (1e-8 relative) and below any real scuff.
-pub const GROUND_TOLERANCE_M: f64 = 1e-3;
-/// The golfer parameter the ground rule measures from: the face centre's height with the sole on
-/// the ground, m (models/golf/golfer.toml).
-pub const SOLED_HEIGHT_PARAMETER: &str = "z_face_soled";
 /// Body rule: the smallest horizontal distance of the face centre from the vertical through
 /// the hip-joint centre (the golfer model's origin) at impact, m \[P]: 0.5 m, about the pelvis's
 /// half width plus a forearm; the Table-1 swing strikes at about 0.8 m.
@@ -118,10 +113,11 @@ pub enum Discard {
         /// Lowest ball-centre height after the top, m.
         lowest_m: f64,
     },
-    /// The face centre sank more than [`GROUND_TOLERANCE_M`] below its soled height (the sole
-    /// reached the ground) before the impact.
+    /// The head came down onto the ground before the impact: after lifting off, the sole pressed
+    /// more than [`GROUND_TOLERANCE_M`] into the turf (or, for a golfer model without turf, the
+    /// face centre sank that far below its address height): [`ground`].
     GroundContact {
-        /// Deepest point below the soled height, m (positive).
+        /// Deepest penetration, m (positive).
         depth_m: f64,
         /// When, s.
         time_s: f64,
@@ -155,7 +151,7 @@ impl std::fmt::Display for Discard {
             ),
             Self::GroundContact { depth_m, time_s } => write!(
                 f,
-                "ground_contact: the face centre is {:.1} mm below its soled height at {time_s:.3} s (tolerance {:.0} mm)",
+                "ground_contact: the head strikes the ground {:.1} mm deep at {time_s:.3} s, before the ball (tolerance {:.0} mm)",
                 depth_m * 1e3,
                 GROUND_TOLERANCE_M * 1e3
             ),
@@ -372,7 +368,7 @@ impl Driver {
             .iter()
             .map(|f| f.r[2] + BALL_RADIUS_M * f.normal()[2])
             .collect();
-        let soled = self.soled_height(&p, &h);
+        let (clearance, gap) = self.ground_clearance(&swing, &h);
         let t = &res.times;
         let start = t.partition_point(|&s| s < swing.metrics.top_of_backswing_s);
         let low = t
@@ -394,7 +390,8 @@ impl Driver {
         for tc in window::spread(&iv, opts.candidates) {
             let row = state::row_at(res, tc);
             let face = face_at(&row);
-            let ground = ground_contact(t, &h, soled, tc);
+            let ground = ground::deepest_touch(t, &gap, clearance, tc)
+                .map(|(depth_m, time_s)| Discard::GroundContact { depth_m, time_s });
             let strike = match opts.impact {
                 ImpactKind::Momentum => Strike::Momentum(&head),
                 ImpactKind::Volumetric => Strike::Volumetric {
@@ -544,13 +541,20 @@ impl Driver {
         Ok(self.flight.fly_with(launch, air, &set)?)
     }
 
-    /// The face centre's height with the club soled: the golfer's [`SOLED_HEIGHT_PARAMETER`],
-    /// or, for a golfer model without it, the height at address (`h[0]`: the club soled there).
-    fn soled_height(&self, p: &[f64], h: &[f64]) -> f64 {
-        self.swing
-            .compiled()
-            .param_id(SOLED_HEIGHT_PARAMETER)
-            .map_or(h[0], |k| p[k.index()])
+    /// What the ground rule measures in `swing` ([`ground`]): the sole's gap above the turf if
+    /// the golfer model has the turf contact, else the face centre's height `h` above its
+    /// address height.
+    fn ground_clearance(&self, swing: &Swing, h: &[f64]) -> (ground::Clearance, Vec<f64>) {
+        match swing.result.column(ground::TURF_PENETRATION_VAR) {
+            Some(j) => (
+                ground::Clearance::Turf,
+                swing.result.rows.iter().map(|r| -r[j]).collect(),
+            ),
+            None => (
+                ground::Clearance::AddressHeight,
+                h.iter().map(|z| z - h[0]).collect(),
+            ),
+        }
     }
 
     /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).
@@ -657,22 +661,6 @@ fn face_of(row: &[f64], c: &FaceColumns) -> Face {
 
 fn diag(x: f64) -> M3 {
     [[x, 0.0, 0.0], [0.0, x, 0.0], [0.0, 0.0, x]]
-}
-
-/// The ground rule at impact time `tc`: the deepest sinking of the face centre below its
-/// soled height `h0` before `tc`, if it exceeds [`GROUND_TOLERANCE_M`].
-fn ground_contact(t: &[f64], h: &[f64], h0: f64, tc: f64) -> Option<Discard> {
-    let (k, depth) = t
-        .iter()
-        .zip(h)
-        .take_while(|(&s, _)| s < tc)
-        .map(|(_, &z)| h0 - z)
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(&b.1))?;
-    (depth > GROUND_TOLERANCE_M).then_some(Discard::GroundContact {
-        depth_m: depth,
-        time_s: t[k],
-    })
 }
 
 /// The launch-monitor numbers of a shot; `contact` the volumetric impact's contact time (s) and

@@ -21,8 +21,9 @@
 //! `J = Σ_k (r_k)²` over seven residuals ([`Residuals`]), each a multiple of its σ
 //! ([`Sigmas`]): impact speed − 164 km/h, impact time − 0.968 s, tempo − 3 (backswing : top to
 //! impact), how far the lowest point passes above the tee's reach (101.6 mm; zero below it),
-//! how far the face centre sinks below its soled height before impact, the takeaway included
-//! (the drive's ground rule, [`crate::golf::drive::GROUND_TOLERANCE_M`] allowed; zero above),
+//! how deep the head strikes the ground before impact (the drive's ground rule,
+//! [`crate::golf::drive::ground`]: the sole pressing into the turf after it has lifted off,
+//! [`crate::golf::drive::GROUND_TOLERANCE_M`] allowed; zero above),
 //! the face angle relative to the club path at impact (the drive's sidespin rule: a face
 //! square to the path gives no sidespin on a centred strike), and how far the joints go outside
 //! their physiological ranges ([`JOINT_RANGES_DEG`]) before impact (zero inside).
@@ -32,7 +33,7 @@
 //! pass (fixed seed), then a BOBYQA polish, both inside the bounds; each pass's point is kept
 //! only if it is better than the one before. The golfer is compiled once; every evaluation is one swing
 //! with the \[P] values set through parameter overrides (dependent parameters, e.g. the address
-//! wrist angle from `z_face_address`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
+//! wrist angle from `sole_clearance`, follow). A failed swing scores [`FAILED_OBJECTIVE`].
 
 use std::ops::ControlFlow;
 
@@ -40,7 +41,8 @@ use serde::Serialize;
 
 use crate::optimize::{self, Bound, OptimizeError};
 
-use super::drive::{angles, GROUND_TOLERANCE_M, SOLED_HEIGHT_PARAMETER};
+use super::drive::ground::{self, Clearance};
+use super::drive::{angles, GROUND_TOLERANCE_M};
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 use crate::sim::{FlatVarId, ParamId, ParamSet, ParamSetError};
 
@@ -90,7 +92,7 @@ pub struct SwingParam {
 }
 
 /// Number of fitted parameters.
-pub const N_PARAMS: usize = 10;
+pub const N_PARAMS: usize = 12;
 
 /// The fitted \[P] parameters, in the order of every value array of this module. Ranges (the
 /// reasoning is in docs/golf-model.md, "Calibration against the paper's swing"):
@@ -104,8 +106,15 @@ pub const N_PARAMS: usize = 10;
 ///   golf-data §2.5;
 /// - `tau_act` 20-60 ms: around the verified τ_deact = 40 ms;
 /// - `spine_tilt` 32-45°: forward bend at a driver address (golf-data §9 proposes 40°);
-/// - `z_face_address` 30-40 mm: the face centre's height at address, from the club soled
-///   (`z_face_soled`, 30 mm) to hovered by a centimetre.
+/// - `sole_clearance` 0-10 mm: the sole's lowest point above the turf at address, from soled
+///   to hovered by a centimetre;
+/// - `pas_arm_lim` 1.1-1.6 rad: where the passive torque of the lead arm's rotation about its
+///   long axis sets in, around the forearm's ±80° pronation-supination (golf-data §4.3); with
+///   both hands on the grip the trail arm limits it, which the one-armed model cannot show;
+/// - `pas_trunk_lim` 0.8-1.15 rad: where the passive torque of the pelvis's and the torso's
+///   axial rotation sets in, around the ±50° of golf-data §4.3 (thoraco-lumbar axial rotation
+///   is 40-60° each way; the pelvis turns on the hips and knees); the joint-range residual keeps
+///   both rotations inside ±70°.
 pub const PARAMETERS: [SwingParam; N_PARAMS] = [
     SwingParam {
         name: "T_s",
@@ -153,15 +162,25 @@ pub const PARAMETERS: [SwingParam; N_PARAMS] = [
         upper: 45.0 * DEG,
     },
     SwingParam {
-        name: "z_face_address",
-        lower: 0.03,
-        upper: 0.04,
+        name: "sole_clearance",
+        lower: 0.0,
+        upper: 0.01,
+    },
+    SwingParam {
+        name: "pas_arm_lim",
+        lower: 1.1,
+        upper: 1.6,
+    },
+    SwingParam {
+        name: "pas_trunk_lim",
+        lower: 0.8,
+        upper: 1.15,
     },
 ];
 
 /// The start of the fit: the golfer file's values before this calibration (golf-data §2.5 and §9:
 /// T_s 100, arm 50, wrist 40 N m; ω_max 40, 40, 60 rad/s; Γ 3; τ_act 40 ms; spine tilt 40°;
-/// face centre 30 mm above the ground at address), so `fairway fit-swing` reproduces the
+/// the club soled at address; the arm's passive range ±1.4 rad, the trunk's ±0.87 rad), so `fairway fit-swing` reproduces the
 /// committed values from where they were proposed.
 pub const PRE_CALIBRATION_START: [f64; N_PARAMS] = [
     100.0,
@@ -173,7 +192,9 @@ pub const PRE_CALIBRATION_START: [f64; N_PARAMS] = [
     3.0,
     0.040,
     40.0 * DEG,
-    0.03,
+    0.0,
+    1.4,
+    0.87,
 ];
 
 /// One degree in radians.
@@ -194,12 +215,13 @@ pub struct Sigmas {
     pub tempo: f64,
     /// Lowest-point height above the tee's reach, m (0.01: a centimetre).
     pub height_m: f64,
-    /// Sinking below the soled height beyond the ground rule's tolerance, m (0.002: the drive
-    /// discards any sinking beyond 1 mm, so a fit that leaves a millimetre or two has failed).
+    /// Ground strike beyond the ground rule's tolerance, m (0.002: the drive discards any
+    /// strike deeper than 1 mm, so a fit that leaves a millimetre or two has failed).
     pub ground_m: f64,
-    /// Face angle relative to the club path at impact, degrees (2: on a centred strike the
-    /// spin axis tilts by roughly twice the face-to-path angle for a driver, so 2° keeps it
-    /// well inside the drive's 15° sidespin rule).
+    /// Face angle relative to the club path at impact, degrees (1: on a centred strike the
+    /// spin axis tilts by about three to four times the face-to-path angle at the drive's spin
+    /// lofts of 15-20° (measured on the Table-1 drive: 5.6° to path gave a 21.9° spin axis),
+    /// so 1° keeps it at 3-4°, well inside the drive's 15° sidespin rule).
     pub face_deg: f64,
     /// Joint excursion outside its range, degrees (0.5: half a degree, a hard limit).
     pub range_deg: f64,
@@ -213,7 +235,7 @@ impl Default for Sigmas {
             tempo: 0.15,
             height_m: 0.01,
             ground_m: 0.002,
-            face_deg: 2.0,
+            face_deg: 1.0,
             range_deg: 0.5,
         }
     }
@@ -243,8 +265,9 @@ pub struct SwingOutcome {
     pub lowest_height_m: f64,
     /// Lowest face-centre height from address to the top (the takeaway), m.
     pub takeaway_min_height_m: f64,
-    /// Deepest sinking of the face centre below its soled height from address to impact, m
-    /// (positive below; negative: the head stayed that far above).
+    /// Deepest ground strike before impact as the drive's ground rule measures it
+    /// ([`ground::deepest`]: the sole's penetration into the turf after lift-off), m (positive
+    /// into the ground; negative: the closest the sole came to it; −∞ if it never lifted off).
     pub ground_depth_m: f64,
     /// Face angle at impact, degrees (+ open, docs/conventions.md).
     pub face_angle_deg: f64,
@@ -268,7 +291,7 @@ pub struct Residuals {
     pub tempo: f64,
     /// Distance of the lowest point above the tee's reach (101.6 mm) / σ (≥ 0).
     pub height: f64,
-    /// Sinking below the soled height beyond the ground rule's tolerance / σ (≥ 0).
+    /// Ground strike beyond the ground rule's tolerance / σ (≥ 0).
     pub ground: f64,
     /// (face angle − club path at impact) / σ.
     pub face: f64,
@@ -401,7 +424,9 @@ pub struct SwingCalibration {
     head_v: [usize; 3],
     face_n: [usize; 3],
     joints: [usize; 6],
-    soled_m: f64,
+    /// The turf contact's penetration, if the golfer stands on turf (else the ground rule reads
+    /// the face centre's height: [`ground`]).
+    turf: Option<usize>,
 }
 
 impl SwingCalibration {
@@ -431,12 +456,7 @@ impl SwingCalibration {
             var("face_rot.R_12")?,
             var("face_rot.R_13")?,
         ];
-        let soled_m = c
-            .param_id(SOLED_HEIGHT_PARAMETER)
-            .map(|k| c.default_parameters()[k.index()])
-            .ok_or(SwingCalibrateError::MissingParameter {
-                name: SOLED_HEIGHT_PARAMETER,
-            })?;
+        let turf = c.var_id(ground::TURF_PENETRATION_VAR).map(FlatVarId::index);
         let mut joints = [0; 6];
         for (j, (name, _, _)) in joints.iter_mut().zip(JOINT_RANGES_DEG) {
             *j = var(name)?;
@@ -449,7 +469,7 @@ impl SwingCalibration {
             head_v,
             face_n,
             joints,
-            soled_m,
+            turf,
         })
     }
 
@@ -510,11 +530,15 @@ impl SwingCalibration {
         let n = at_impact(self.face_n);
         let horizontal = v[0].hypot(v[1]);
         let until = t.partition_point(|&x| x <= time);
-        let ground_depth_m = self.soled_m
-            - z[..until.max(1)]
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min);
+        let (kind, gap): (Clearance, Vec<f64>) = match self.turf {
+            Some(j) => (Clearance::Turf, (0..t.len()).map(|k| -row(k, j)).collect()),
+            None => (
+                Clearance::AddressHeight,
+                z.iter().map(|h| h - z[0]).collect(),
+            ),
+        };
+        let ground_depth_m =
+            ground::deepest(t, &gap, kind, time).map_or(f64::NEG_INFINITY, |d| d.0);
         let range_excess_deg = self
             .joints
             .iter()

@@ -21,7 +21,7 @@
 //!   relative to the largest |E(t) − E(0)| there, with W the work of every joint torque
 //!   (generators and passive), E the kinetic + potential energy of golfer and club (a flexible
 //!   club's elastic energy included) and L the energy dissipated in the club (zero for a rigid
-//!   one);
+//!   one) plus the work the turf took from the sole;
 //! - **shaft deflection** (the club's `u_lead`, `u_toe`, `twist`, all zero for a rigid club):
 //!   each at the top, at the **start of the downswing** (the first switch-on of a downswing
 //!   generator, from the swing's timings: the muscles begin the downswing there, while the body
@@ -52,7 +52,7 @@ pub struct SwingSeries<'a> {
     pub work: &'a [f64],
     /// Kinetic + potential energy (elastic included), J.
     pub energy: &'a [f64],
-    /// Energy dissipated in the club since address, J.
+    /// Energy dissipated in the club and taken by the turf since address, J.
     pub loss: &'a [f64],
     /// The club's shaft deflection at the tip: `u_lead` (m), `u_toe` (m), `twist` (rad).
     pub deflection: [&'a [f64]; 3],
@@ -100,7 +100,8 @@ pub struct SwingMetrics {
     pub energy_balance_error: f64,
     /// Largest |E(t) − E(0)| over the window, J (the scale of that error).
     pub energy_change_j: f64,
-    /// Energy dissipated in the club from address to the end of the window, J.
+    /// Energy dissipated in the club and taken by the turf from address to the end of the
+    /// window, J.
     pub club_loss_j: f64,
     /// Start of the downswing: the first downswing generator's switch-on, s.
     pub downswing_start_s: f64,
