@@ -7,7 +7,7 @@ use std::path::Path;
 use fairway::golf::drive::volumetric::{Strike, GAP_M};
 use fairway::golf::drive::{
     Discard, Drive, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_MASS_KG, BALL_RADIUS_M,
-    RESTITUTION, SWING_DT, SWING_T_END,
+    GROUND_TOLERANCE_M, MAX_SPIN_AXIS_DEG, RESTITUTION, SWING_DT, SWING_T_END,
 };
 use fairway::golf::swing::{table1, SwingFile, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
@@ -163,9 +163,9 @@ fn start_override_names_an_unknown_slot() {
 #[test]
 fn table1_rigid_club_strikes_the_ground_in_the_downswing_and_still_has_a_best_shot() {
     // The golfer is calibrated with the flexible club (docs/golf-model.md section 10); with the
-    // rigid one the Table-1 downswing bottoms out far below the soled height, so every candidate
-    // that comes after that lowest point breaks the ground rule in the downswing, by more than
-    // 5 cm (measured 183 mm, docs/golf-model.md section 13).
+    // rigid one the Table-1 downswing comes down onto the turf before the ball (a fat shot), so
+    // every candidate after the strike breaks the ground rule in the downswing, by more than
+    // five times its 1 mm (measured 8.5 mm at 0.925 s, docs/golf-model.md section 13).
     let d = drive(SwingModel::builtin().unwrap(), 16);
     let top = d.swing.metrics.top_of_backswing_s;
     let lowest = d.swing.metrics.lowest_time_s;
@@ -182,7 +182,10 @@ fn table1_rigid_club_strikes_the_ground_in_the_downswing_and_still_has_a_best_sh
             _ => None,
         });
         let (depth, time) = ground.unwrap_or_else(|| panic!("no ground contact: {c:?}"));
-        assert!(time > top && depth > 0.05, "{depth} m at {time} s");
+        assert!(
+            time > top && depth > 5.0 * GROUND_TOLERANCE_M,
+            "{depth} m at {time} s"
+        );
     }
     assert!(late > 0, "no candidate after the lowest point");
     assert!(matches!(d.discarded, Some(Discard::GroundContact { .. })));
@@ -207,52 +210,53 @@ fn table1_rigid_club_strikes_the_ground_in_the_downswing_and_still_has_a_best_sh
 }
 
 #[test]
-fn table1_flexible_club_reaches_the_tee_and_is_discarded_by_the_ground_and_the_face() {
-    // The default drive (docs/golf-model.md, section 13): with the calibrated golfer the
-    // flexible club reaches a teed ball, and the candidates are discarded, first by the head's
-    // sinking in the takeaway (before the top; measured 18.9 mm below the soled height at
-    // 0.09 s), and every one also by the open face (measured spin axes of about +30 deg, past
-    // the 15 deg rule).
+fn table1_flexible_drive_survives_every_rule() {
+    // The default drive (docs/golf-model.md, section 13): the golfer, calibrated with the
+    // flexible club under the drive's rules (section 10), swings the paper's Table-1 timings,
+    // strikes a teed ball and keeps a shot that breaks no rule: its sole rests on the turf at
+    // address and never comes back down onto it before the ball, and the face meets the ball
+    // near square to the path (measured with this momentum impact: the late candidates legal,
+    // the earlier ones slicing past 15 deg while the face is still closing).
     let d = drive(SwingModel::builtin_flexible().unwrap(), 16);
-    let top = d.swing.metrics.top_of_backswing_s;
     assert_eq!(d.candidates.len(), 16);
-    match d.discarded {
-        Some(Discard::GroundContact { depth_m, time_s }) => {
-            assert!(time_s < top, "sinking at {time_s} s, top at {top} s");
-            assert!(
-                depth_m > fairway::golf::drive::GROUND_TOLERANCE_M,
-                "{depth_m}"
-            );
-        }
-        ref other => panic!("expected ground contact, got {other:?}"),
-    }
-    let struck: Vec<_> = d.candidates.iter().filter(|c| c.shot.is_some()).collect();
-    assert!(!struck.is_empty());
-    for c in struck {
+    assert_eq!(d.discarded, None, "{:?}", d.candidates);
+    let best = d.winner().unwrap();
+    assert!(best.broken.is_empty(), "{best:?}");
+    let s = best.shot.as_ref().unwrap();
+    assert!(s.spin_axis_deg.abs() <= MAX_SPIN_AXIS_DEG, "{s:?}");
+    assert!((0.0..=0.1016).contains(&best.tee_height_m));
+    assert!(s.launch_angle_deg > 0.0 && s.carry_m > 0.0);
+    // No candidate strikes the ground, and the winner is the longest legal carry.
+    for c in &d.candidates {
         assert!(
-            c.broken
+            !c.broken
                 .iter()
-                .any(|r| matches!(r, Discard::Sidespin { spin_axis_deg } if *spin_axis_deg > 15.0)),
+                .any(|r| matches!(r, Discard::GroundContact { .. })),
             "{c:?}"
         );
+        if c.discarded.is_none() {
+            assert!(c.shot.as_ref().unwrap().carry_m <= s.carry_m);
+        }
     }
-    let best = d.winner().unwrap();
-    assert!((0.0..=0.1016).contains(&best.tee_height_m));
 }
 
 #[test]
 fn best_carry_converges_in_the_number_of_candidates() {
-    // The Table-1 carry rises with the tee height across the window, so the winner is the
-    // candidate nearest the window's top edge, half a share of the window away from it: the
-    // best carry rises towards its limit as 1/N. N = 16 (the default) is within 0.5 yd of
-    // N = 64 (measured: 0.13 yd; docs/golf-model.md, "The drive").
+    // The default drive (flexible club; momentum impact, the same candidates): the longest
+    // legal carry is a maximum over the window's candidates, sampled more finely as N grows.
+    // N = 16 (the default) is within 0.5 yd of N = 64 (measured 0.06 yd) and N = 4 within 1 yd
+    // (measured 0.26 yd; docs/golf-model.md, "The drive").
+    let model = SwingModel::builtin_flexible().unwrap();
+    let driver = Driver::new(model, FlightModel::new(AeroModel::Calibrated).unwrap());
+    let file = table1().unwrap();
     let carry = |n| {
-        let d = drive(SwingModel::builtin().unwrap(), n);
+        let d = drive_file(&driver, &file, n, ImpactKind::Momentum);
+        assert_eq!(d.discarded, None, "N = {n}");
         d.winner().unwrap().shot.as_ref().unwrap().carry_m / 0.9144
     };
     let (c4, c16, c64) = (carry(4), carry(16), carry(64));
-    assert!(c4 <= c16 && c16 <= c64, "{c4} {c16} {c64}");
-    assert!(c64 - c16 < 0.5, "{c16} vs {c64}");
+    assert!((c64 - c16).abs() < 0.5, "{c16} vs {c64}");
+    assert!((c64 - c4).abs() < 1.0, "{c4} vs {c64}");
 }
 
 #[test]
@@ -346,9 +350,10 @@ fn flexible_club_impact_model_compiles() {
     // printed as trees: expr::display). It now takes about 50 MB and 0.6 s.
     let m = ImpactModel::new(Some(Path::new(CLUB_FLEXIBLE))).unwrap();
     let slots: Vec<&str> = m.compiled().slots().iter().map(|(_, s)| s).collect();
-    // The golfer's 13 states, the beam's 8 joints (3 angles and 3 rates each) and its damping
-    // work W_loss, the ball's 13 (quaternion, angular velocity, position, velocity).
-    assert_eq!(m.compiled().n_states(), 13 + 48 + 1 + 13, "{slots:?}");
+    // The golfer's 14 states (6 joints' angles and rates, the joint work W_joints and the
+    // turf's W_turf), the beam's 8 joints (3 angles and 3 rates each) and its damping work
+    // W_loss, the ball's 13 (quaternion, angular velocity, position, velocity).
+    assert_eq!(m.compiled().n_states(), 14 + 48 + 1 + 13, "{slots:?}");
     assert!(slots.contains(&"ball_joint.v_rel_x"));
 }
 
