@@ -14,6 +14,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use sundials_sys as sys;
 
 use crate::error::{Callback, CallbackError};
+use crate::linsys::Fill;
 
 /// SUNDIALS' return value for success.
 const OK: c_int = 0;
@@ -175,15 +176,18 @@ pub(crate) struct UserData<S> {
     pub nroots: usize,
     /// What the callbacks observed during the current FFI call.
     pub diag: Diagnostics,
+    /// How the Jacobian callback's values reach the linear solver's matrix.
+    pub fill: Fill,
 }
 
 impl<S> UserData<S> {
-    pub(crate) fn new(system: S, n: usize, nroots: usize) -> Self {
+    pub(crate) fn new(system: S, n: usize, nroots: usize, fill: Fill) -> Self {
         UserData {
             system,
             n,
             nroots,
             diag: Diagnostics::default(),
+            fill,
         }
     }
 }
@@ -224,15 +228,6 @@ pub(crate) unsafe fn nv<'a>(v: sys::N_Vector, n: usize) -> &'a [f64] {
 pub(crate) unsafe fn nv_mut<'a>(v: sys::N_Vector, n: usize) -> &'a mut [f64] {
     // SAFETY: per the contract.
     unsafe { std::slice::from_raw_parts_mut(sys::N_VGetArrayPointer(v), n) }
-}
-
-/// Mutably borrows the column-major storage of a dense `n x n` `SUNMatrix`.
-///
-/// # Safety
-/// `m` must be a live dense matrix with `n` rows and columns, not otherwise borrowed.
-pub(crate) unsafe fn dense_mut<'a>(m: sys::SUNMatrix, n: usize) -> &'a mut [f64] {
-    // SAFETY: per the contract; dense storage is `n * n` contiguous column-major f64s.
-    unsafe { std::slice::from_raw_parts_mut(sys::SUNDenseMatrix_Data(m), n * n) }
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
-//! RAII owners of the SUNDIALS objects every integrator needs: the context, serial vectors, the
-//! dense matrix with its linear solver, and the boxed user data handed to C.
+//! RAII owners of the SUNDIALS objects every integrator needs: the context, serial vectors and
+//! the boxed user data handed to C (the matrix and linear solver are in `linsys`).
 //!
 //! Each owner frees its object in `Drop`. `Solver` (in `integrator`) declares them in the order
 //! they must be freed (integrator memory, user data, linear solver, matrix, vectors, context last),
@@ -137,65 +137,6 @@ impl Drop for NVecView {
     }
 }
 
-/// A dense `n x n` matrix and the dense LU linear solver that factorises it.
-#[derive(Debug)]
-pub(crate) struct DenseSolver {
-    // Field order is drop order: the solver references the matrix, so it goes first.
-    ls: LinSol,
-    mat: Mat,
-}
-
-#[derive(Debug)]
-struct LinSol(sys::SUNLinearSolver);
-#[derive(Debug)]
-struct Mat(sys::SUNMatrix);
-
-impl DenseSolver {
-    /// Creates the matrix and solver for template vector `y` (length `n`).
-    pub(crate) fn new(ctx: &Context, y: &NVec) -> Result<Self, SolverError> {
-        let n = index_len(y.len)?;
-        // SAFETY: `ctx` is live; returns null on failure.
-        let mat = unsafe { sys::SUNDenseMatrix(n, n, ctx.raw()) };
-        if mat.is_null() {
-            return Err(alloc_error("SUNDenseMatrix", -1));
-        }
-        let mat = Mat(mat);
-        // SAFETY: `y` and `mat` are live and of matching size; returns null on failure.
-        let ls = unsafe { sys::SUNLinSol_Dense(y.raw(), mat.0, ctx.raw()) };
-        if ls.is_null() {
-            return Err(alloc_error("SUNLinSol_Dense", -1));
-        }
-        Ok(DenseSolver {
-            ls: LinSol(ls),
-            mat,
-        })
-    }
-
-    pub(crate) fn linear_solver(&self) -> sys::SUNLinearSolver {
-        self.ls.0
-    }
-
-    pub(crate) fn matrix(&self) -> sys::SUNMatrix {
-        self.mat.0
-    }
-}
-
-impl Drop for LinSol {
-    fn drop(&mut self) {
-        // SAFETY: created by SUNLinSol_Dense, freed once, after the integrator memory using it.
-        unsafe {
-            sys::SUNLinSolFree(self.0);
-        }
-    }
-}
-
-impl Drop for Mat {
-    fn drop(&mut self) {
-        // SAFETY: created by SUNDenseMatrix, destroyed once, after the solver referencing it.
-        unsafe { sys::SUNMatDestroy(self.0) }
-    }
-}
-
 /// A heap value whose address is handed to C as `user_data`.
 ///
 /// Held as a raw pointer rather than a `Box` so that the callbacks' `&mut` (derived from the same
@@ -245,7 +186,7 @@ impl<T> Drop for UserBox<T> {
 }
 
 /// Converts a length to SUNDIALS' index type.
-fn index_len(len: usize) -> Result<sys::sunindextype, SolverError> {
+pub(crate) fn index_len(len: usize) -> Result<sys::sunindextype, SolverError> {
     sys::sunindextype::try_from(len)
         .map_err(|_| SolverError::bad_input(format!("system size {len} is too large")))
 }

@@ -66,6 +66,7 @@ pub struct Ffi {
     pub sv_tolerances: Named<unsafe extern "C" fn(Mem, f64, sys::N_Vector) -> c_int>,
     pub set_linear_solver:
         Named<unsafe extern "C" fn(Mem, sys::SUNLinearSolver, sys::SUNMatrix) -> c_int>,
+    pub set_nonlinear_solver: Named<unsafe extern "C" fn(Mem, sys::SUNNonlinearSolver) -> c_int>,
     pub set_max_step: Setter<f64>,
     pub set_max_num_steps: Setter<c_long>,
     pub set_max_ord: Setter<c_int>,
@@ -115,8 +116,16 @@ pub(crate) mod sealed {
         /// the differential marks were set; CVODE: nothing).
         type Extra: Debug;
 
+        /// Whether the sparse structure must hold the diagonal: CVODE forms `I - γJ` in the
+        /// Jacobian's own matrix (`SUNMatScaleAddI`), IDA has `cj` inside its Jacobian.
+        const ADD_DIAGONAL: bool;
+
         /// The fields both families' options share, for validation and application.
         fn common(opts: &Self::Options) -> CommonOptions<'_>;
+        /// The Anderson depth when the options ask for the fixed-point nonlinear solver (then
+        /// no linear solver is made), `None` for Newton.
+        fn fixed_point(opts: &Self::Options) -> Result<Option<i32>, crate::SolverError>;
+
         /// Classifies a failure code.
         fn kind(code: c_int) -> Kind;
         /// The name of a return code, for messages when SUNDIALS printed nothing.

@@ -13,11 +13,12 @@ use std::os::raw::{c_int, c_long};
 use std::ptr::NonNull;
 
 use crate::callback::UserData;
-use crate::context::{alloc_error, Context, DenseSolver, NVec, NVecView, UserBox};
+use crate::context::{alloc_error, Context, NVec, NVecView, UserBox};
 use crate::error::SolverError;
 use crate::family::{Family, Mem, Setter};
 use crate::flags::{to_error, FailContext, Kind};
-use crate::options::{Atol, LinearSolver};
+use crate::linsys::{Fill, FixedPoint, LinearSystem};
+use crate::options::Atol;
 use crate::outcome::{Mode, StepOutcome};
 use crate::stats::{count, Stats};
 use crate::validate::{check_finite, check_len, solution_check, validate_max_step, validate_time};
@@ -46,6 +47,8 @@ pub(crate) struct Shape {
     pub nroots: usize,
     /// Whether the system provides its Jacobian.
     pub has_jacobian: bool,
+    /// The system's Jacobian pattern (for the band and sparse linear solvers).
+    pub pattern: Option<Vec<(u32, u32)>>,
 }
 
 /// A SUNDIALS integrator of family `F` driving system `F::System`: [`Ida`](crate::Ida) or
@@ -54,11 +57,13 @@ pub(crate) struct Shape {
 /// Holds the system in a stable heap slot that SUNDIALS' callbacks reach through `user_data`.
 pub struct Solver<F: Family> {
     // Drop order matters: the integrator memory first (it references everything below), then the
-    // user data its callbacks reach, the linear solver and matrix, the vectors (`extra` holds
-    // IDA's y'), and the context last (every other object was created from it).
+    // user data its callbacks reach, the nonlinear solver (fixed point) or the linear solver and
+    // matrix (Newton), the vectors (`extra` holds IDA's y'), and the context last (every other
+    // object was created from it).
     mem: IntegratorMem<F>,
     ud: UserBox<UserData<F::System>>,
-    linsys: DenseSolver,
+    fixed_point: Option<FixedPoint>,
+    linsys: Option<LinearSystem>,
     view: NVecView,
     y: NVec,
     extra: F::Extra,
@@ -105,6 +110,7 @@ impl<F: Family> Solver<F> {
             n,
             nroots,
             has_jacobian,
+            pattern,
         } = shape;
         let common = F::common(opts);
         common.validate(n, nroots)?;
@@ -114,11 +120,21 @@ impl<F: Family> Solver<F> {
         let y = NVec::from_slice(&ctx, y0)?;
         let extra = extra(&ctx)?;
         let view = NVecView::new(&ctx, n)?;
-        // The one place the linear solver is chosen, for both families.
-        let linsys = match common.linear_solver {
-            LinearSolver::Dense => DenseSolver::new(&ctx, &y)?,
+        // The one place the nonlinear and linear solvers are chosen, for both families.
+        let (fixed_point, linsys, fill) = match F::fixed_point(opts)? {
+            Some(m) => (Some(FixedPoint::new(&ctx, &y, m)?), None, Fill::Dense),
+            None => {
+                let (ls, fill) = LinearSystem::new(
+                    &ctx,
+                    &y,
+                    common.linear_solver,
+                    pattern.as_deref(),
+                    F::ADD_DIAGONAL,
+                )?;
+                (None, Some(ls), fill)
+            }
         };
-        let ud = UserBox::new(UserData::new(system, n, nroots));
+        let ud = UserBox::new(UserData::new(system, n, nroots, fill));
         // SAFETY: `ctx` is live; creation returns null on allocation failure.
         let mem = NonNull::new(unsafe { F::create(ctx.raw(), opts) })
             .map(|p| IntegratorMem(p, PhantomData))
@@ -126,6 +142,7 @@ impl<F: Family> Solver<F> {
         let mut solver = Solver {
             mem,
             ud,
+            fixed_point,
             linsys,
             view,
             y,
@@ -175,11 +192,18 @@ impl<F: Family> Solver<F> {
                 self.check(ffi.sv_tolerances.name, code)?;
             }
         }
-        let (ls, mat) = (self.linsys.linear_solver(), self.linsys.matrix());
-        // SAFETY: live memory and user data, see the invariants at the top of `configure`.
-        let code = unsafe { (ffi.set_linear_solver.f)(mem, ls, mat) };
-        self.check(ffi.set_linear_solver.name, code)?;
-        if has_jacobian {
+        if let Some(nls) = &self.fixed_point {
+            // SAFETY: live memory and solver, see the invariants at the top of `configure`.
+            let code = unsafe { (ffi.set_nonlinear_solver.f)(mem, nls.raw()) };
+            self.check(ffi.set_nonlinear_solver.name, code)?;
+        }
+        if let Some(linsys) = &self.linsys {
+            let (ls, mat) = (linsys.linear_solver(), linsys.matrix());
+            // SAFETY: live memory and user data, see the invariants at the top of `configure`.
+            let code = unsafe { (ffi.set_linear_solver.f)(mem, ls, mat) };
+            self.check(ffi.set_linear_solver.name, code)?;
+        }
+        if has_jacobian && self.linsys.is_some() {
             // SAFETY: live memory and user data, see the invariants at the top of `configure`.
             let code = unsafe { F::set_jac_fn(mem) };
             self.check(F::SET_JAC_FN, code)?;

@@ -32,7 +32,9 @@
 //! - Every SUNDIALS object is freed in `Drop`, in the order SUNDIALS requires.
 //!
 //! Module map: `system` (the traits), `dense` (Jacobian view), `options`, `outcome`, `stats`,
-//! `error`; internals `context` (RAII owners), `callback` (trampoline plumbing), `flags` (return
+//! `error`; internals `context` (RAII owners), `linsys` (the dense, band and KLU matrices and
+//! linear solvers, and how a Jacobian reaches them), `pattern` (a system's Jacobian pattern,
+//! checked, with its bandwidths and sparse structure), `callback` (trampoline plumbing), `flags` (return
 //! codes to errors), `validate`; the integrator: `integrator` ([`Solver`], everything IDA and
 //! CVODE do alike), `family` ([`Family`]: the table of same-signature SUNDIALS functions each
 //! family provides, and the entry points that differ), and the two families `ida` ([`Ida`] =
@@ -51,8 +53,10 @@ mod family;
 mod flags;
 mod ida;
 mod integrator;
+mod linsys;
 mod options;
 mod outcome;
+mod pattern;
 mod stats;
 mod system;
 mod validate;
@@ -63,7 +67,9 @@ pub use error::{Callback, CallbackError, SolverError};
 pub use family::Family;
 pub use ida::{Ida, IdaFamily};
 pub use integrator::Solver;
-pub use options::{Atol, CvodeOptions, IdaOptions, LinearSolver, Method, Tolerances};
+pub use options::{
+    Atol, CvodeOptions, IdaOptions, LinearSolver, Method, NonlinearSolver, Tolerances,
+};
 pub use outcome::{Mode, StepOutcome};
 pub use stats::Stats;
 pub use system::{DaeSystem, OdeSystem};

@@ -74,14 +74,44 @@ fn check_atol(a: f64, index: Option<usize>) -> Result<(), SolverError> {
     )))
 }
 
-/// The linear solver used inside the Newton iteration.
+/// The direct linear solver inside the Newton iteration.
+///
+/// Band and sparse need the system's Jacobian pattern ([`DaeSystem::jacobian_pattern`]
+/// (crate::DaeSystem::jacobian_pattern)) and fill their matrices from its values
+/// ([`DaeSystem::jacobian_values`](crate::DaeSystem::jacobian_values)); a pattern that is out of
+/// range, out of order or repeats an entry is refused when the integrator is created.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum LinearSolver {
-    /// Dense LU (SUNDIALS' `SUNLinSol_Dense`): right for the small-to-medium (`n` up to a few
-    /// hundred) systems Fairway produces after reduction. Sparse (KLU) may be added later.
+    /// Dense LU (`SUNLinSol_Dense`): cheapest for small systems (a few dozen unknowns), where
+    /// the O(n³) factorisation is a few microseconds and sparse bookkeeping would dominate.
     #[default]
     Dense,
+    /// Band LU (`SUNLinSol_Band` on a `SUNBandMatrix`) with the upper and lower bandwidths of the
+    /// pattern: O(n·b²) per factorisation for a bandwidth b, for chains and ladders.
+    Band,
+    /// Sparse LU with SuiteSparse's KLU (`SUNLinSol_KLU` on a compressed-sparse-column
+    /// `SUNSparseMatrix` with the pattern's structure): for large systems whose non-zeros are
+    /// not in a narrow band. The symbolic analysis is done once per (re)initialisation.
+    Sparse,
+}
+
+/// The nonlinear solver of each CVODE step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NonlinearSolver {
+    /// Newton's method with the direct linear solver (CVODE's default): needed for stiff
+    /// problems, and robust when an Adams run meets a moderately stiff phase.
+    #[default]
+    Newton,
+    /// Fixed-point (functional) iteration (`SUNNonlinSol_FixedPoint`) with Anderson acceleration
+    /// over the last `acceleration` iterates (0: plain fixed point): no Jacobian and no linear
+    /// solve, the right choice for non-stiff Adams runs such as a ball flight. It converges only
+    /// while the step times the Jacobian's norm stays below one, so on a stiff problem it takes
+    /// tiny steps. The linear solver option is ignored.
+    FixedPoint {
+        /// Anderson acceleration depth, `<= 64`.
+        acceleration: u32,
+    },
 }
 
 /// The linear multistep family used by CVODE.
@@ -98,8 +128,8 @@ pub enum Method {
 /// Options of [`crate::Ida`]. `None` means "SUNDIALS' default".
 ///
 /// `IdaOptions::default()` is `rtol = 1e-6`, `atol = 1e-8` (see [`Tolerances::default`] for why),
-/// the dense linear solver (Fairway's reduced systems are small and dense enough that LU beats
-/// anything iterative), and SUNDIALS' own defaults for everything else, which are tuned on a wide
+/// the dense linear solver (direct LU beats anything iterative at Fairway's sizes; band and
+/// sparse are opt-in, see [`LinearSolver`]), and SUNDIALS' own defaults for everything else, which are tuned on a wide
 /// range of problems and are what its published examples use.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct IdaOptions {
@@ -146,6 +176,8 @@ pub struct CvodeOptions {
     pub root_directions: Option<Vec<i32>>,
     /// The linear solver of the Newton iteration (default dense).
     pub linear_solver: LinearSolver,
+    /// Newton (default) or fixed-point iteration.
+    pub nonlinear_solver: NonlinearSolver,
 }
 
 impl CvodeOptions {
@@ -173,6 +205,21 @@ impl CvodeOptions {
             stop_time,
             root_directions,
             linear_solver,
+            nonlinear_solver: NonlinearSolver::Newton,
+        }
+    }
+
+    /// Anderson depth of the fixed-point iteration, if it is selected (checked: at most 64,
+    /// far more than the few iterates acceleration uses in practice).
+    pub(crate) fn fixed_point(&self) -> Result<Option<i32>, SolverError> {
+        match self.nonlinear_solver {
+            NonlinearSolver::Newton => Ok(None),
+            NonlinearSolver::FixedPoint { acceleration } if acceleration <= 64 => {
+                Ok(Some(acceleration as i32))
+            }
+            NonlinearSolver::FixedPoint { acceleration } => Err(SolverError::bad_input(format!(
+                "fixed-point acceleration depth must be at most 64, got {acceleration}"
+            ))),
         }
     }
 }

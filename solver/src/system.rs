@@ -1,7 +1,8 @@
 //! The traits the engine implements so that IDA and CVODE can call it.
 //!
 //! The solver crate owns these definitions (the engine depends on the solver, not the reverse), so
-//! the compiled model never sees a SUNDIALS type: it receives plain slices and a [`DenseMatMut`].
+//! the compiled model never sees a SUNDIALS type: it receives plain slices and a [`DenseMatMut`]
+//! (dense linear solver) or the values of its Jacobian pattern (band and sparse solvers).
 //! Every method writes into a caller-provided buffer; none should allocate.
 
 use crate::dense::DenseMatMut;
@@ -42,6 +43,29 @@ pub trait DaeSystem {
         _y: &[f64],
         _yp: &[f64],
         _jac: &mut DenseMatMut<'_>,
+    ) -> Result<(), CallbackError> {
+        Err(CallbackError::Fatal)
+    }
+
+    /// The Jacobian's structural non-zeros as `(row, col)` pairs in column-major order (rows
+    /// increasing within a column, no repeats), which the band and sparse linear solvers
+    /// ([`LinearSolver`](crate::LinearSolver)) are built from; `None` (the default) when the
+    /// system has no pattern, which leaves only the dense solver.
+    fn jacobian_pattern(&self) -> Option<&[(u32, u32)]> {
+        None
+    }
+
+    /// The values of `J = dF/dy + cj dF/dyp` at the entries of
+    /// [`jacobian_pattern`](DaeSystem::jacobian_pattern), in its order, written into `values`
+    /// (length: the pattern's). Called instead of [`DaeSystem::jacobian`] by the band and sparse
+    /// linear solvers; the values go into their matrices without a dense intermediate.
+    fn jacobian_values(
+        &mut self,
+        _t: f64,
+        _cj: f64,
+        _y: &[f64],
+        _yp: &[f64],
+        _values: &mut [f64],
     ) -> Result<(), CallbackError> {
         Err(CallbackError::Fatal)
     }
@@ -89,6 +113,23 @@ pub trait OdeSystem {
         _y: &[f64],
         _fy: &[f64],
         _jac: &mut DenseMatMut<'_>,
+    ) -> Result<(), CallbackError> {
+        Err(CallbackError::Fatal)
+    }
+
+    /// The structural non-zeros of `df/dy`, as [`DaeSystem::jacobian_pattern`].
+    fn jacobian_pattern(&self) -> Option<&[(u32, u32)]> {
+        None
+    }
+
+    /// The values of `df/dy` at the entries of [`jacobian_pattern`](OdeSystem::jacobian_pattern),
+    /// in its order, as [`DaeSystem::jacobian_values`].
+    fn jacobian_values(
+        &mut self,
+        _t: f64,
+        _y: &[f64],
+        _fy: &[f64],
+        _values: &mut [f64],
     ) -> Result<(), CallbackError> {
         Err(CallbackError::Fatal)
     }

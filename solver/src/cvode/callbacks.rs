@@ -4,9 +4,10 @@ use std::os::raw::{c_int, c_void};
 
 use sundials_sys as sys;
 
-use crate::callback::{dense_mut, guarded, nv, nv_mut, UserData};
+use crate::callback::{guarded, nv, nv_mut, UserData};
 use crate::dense::DenseMatMut;
 use crate::error::Callback;
+use crate::linsys::Storage;
 use crate::system::OdeSystem;
 
 /// `CVRhsFn`: `ydot = f(t, y)`.
@@ -33,7 +34,8 @@ pub(crate) unsafe extern "C" fn rhs<S: OdeSystem>(
 /// `CVLsJacFn`: `J = df/dy`.
 ///
 /// # Safety
-/// As for [`rhs`]; `jac` is CVODE's dense `n x n` matrix.
+/// As for [`rhs`]; `jac` is the `n x n` matrix CVODE was given (dense, band or sparse, as the
+/// user data's fill says).
 #[allow(clippy::too_many_arguments)] // fixed by CVODE's callback signature
 pub(crate) unsafe extern "C" fn jacobian<S: OdeSystem>(
     t: f64,
@@ -48,12 +50,22 @@ pub(crate) unsafe extern "C" fn jacobian<S: OdeSystem>(
     // SAFETY: as in `rhs`.
     let ud = unsafe { &mut *data.cast::<UserData<S>>() };
     let n = ud.n;
-    // SAFETY: live vectors of length n and the dense n x n matrix CVODE owns for this call.
-    let (y, fy, storage) = unsafe { (nv(y, n), nv(fy, n), dense_mut(jac, n)) };
-    let UserData { system, diag, .. } = ud;
-    guarded(diag, Callback::Jacobian, t, storage, |s| {
-        system.jacobian(t, y, fy, &mut DenseMatMut::new(s, n, n))
-    })
+    // SAFETY: live vectors of length n.
+    let (y, fy) = unsafe { (nv(y, n), nv(fy, n)) };
+    let UserData {
+        system, diag, fill, ..
+    } = ud;
+    // SAFETY: `jac` is the matrix CVODE was given with this fill, owned by CVODE for this call.
+    unsafe {
+        fill.run(jac, n, |storage| match storage {
+            Storage::Dense(s) => guarded(diag, Callback::Jacobian, t, s, |s| {
+                system.jacobian(t, y, fy, &mut DenseMatMut::new(s, n, n))
+            }),
+            Storage::Values(v) => guarded(diag, Callback::Jacobian, t, v, |v| {
+                system.jacobian_values(t, y, fy, v)
+            }),
+        })
+    }
 }
 
 /// `CVRootFn`: `gout = g(t, y)`.

@@ -48,6 +48,7 @@ impl<S: OdeSystem> sealed::Api for CvodeFamily<S> {
         ss_tolerances: named!(CVodeSStolerances),
         sv_tolerances: named!(CVodeSVtolerances),
         set_linear_solver: named!(CVodeSetLinearSolver),
+        set_nonlinear_solver: named!(CVodeSetNonlinearSolver),
         set_max_step: named!(CVodeSetMaxStep),
         set_max_num_steps: named!(CVodeSetMaxNumSteps),
         set_max_ord: named!(CVodeSetMaxOrd),
@@ -88,6 +89,12 @@ impl<S: OdeSystem> sealed::Api for CvodeFamily<S> {
 
     type Options = CvodeOptions;
     type Extra = ();
+
+    const ADD_DIAGONAL: bool = true;
+
+    fn fixed_point(o: &CvodeOptions) -> Result<Option<i32>, SolverError> {
+        o.fixed_point()
+    }
 
     fn common(o: &CvodeOptions) -> CommonOptions<'_> {
         CommonOptions {
@@ -172,6 +179,7 @@ impl<S: OdeSystem> Cvode<S> {
             n: system.len(),
             nroots: system.num_roots(),
             has_jacobian: system.has_jacobian(),
+            pattern: system.jacobian_pattern().map(<[_]>::to_vec),
         };
         validate_inputs(shape.n, t0, &[("y0", y0)])?;
         Solver::create(system, shape, t0, y0, opts, |_| Ok(()))

@@ -4,9 +4,10 @@ use std::os::raw::{c_int, c_void};
 
 use sundials_sys as sys;
 
-use crate::callback::{dense_mut, guarded, nv, nv_mut, UserData};
+use crate::callback::{guarded, nv, nv_mut, UserData};
 use crate::dense::DenseMatMut;
 use crate::error::Callback;
+use crate::linsys::Storage;
 use crate::system::DaeSystem;
 
 /// `IDAResFn`: `rr = F(t, y, yp)`.
@@ -36,7 +37,8 @@ pub(crate) unsafe extern "C" fn residual<S: DaeSystem>(
 /// `IDALsJacFn`: `J = dF/dy + cj dF/dyp`.
 ///
 /// # Safety
-/// As for [`residual`]; `jac` is IDA's dense `n x n` matrix.
+/// As for [`residual`]; `jac` is the `n x n` matrix IDA was given (dense, band or sparse, as the
+/// user data's fill says).
 #[allow(clippy::too_many_arguments)] // fixed by IDA's callback signature
 pub(crate) unsafe extern "C" fn jacobian<S: DaeSystem>(
     t: f64,
@@ -53,12 +55,22 @@ pub(crate) unsafe extern "C" fn jacobian<S: DaeSystem>(
     // SAFETY: as in `residual`.
     let ud = unsafe { &mut *data.cast::<UserData<S>>() };
     let n = ud.n;
-    // SAFETY: live vectors of length n, and the dense n x n matrix IDA owns for this call.
-    let (y, yp, storage) = unsafe { (nv(y, n), nv(yp, n), dense_mut(jac, n)) };
-    let UserData { system, diag, .. } = ud;
-    guarded(diag, Callback::Jacobian, t, storage, |s| {
-        system.jacobian(t, cj, y, yp, &mut DenseMatMut::new(s, n, n))
-    })
+    // SAFETY: live vectors of length n.
+    let (y, yp) = unsafe { (nv(y, n), nv(yp, n)) };
+    let UserData {
+        system, diag, fill, ..
+    } = ud;
+    // SAFETY: `jac` is the matrix IDA was given with this fill, owned by IDA for this call.
+    unsafe {
+        fill.run(jac, n, |storage| match storage {
+            Storage::Dense(s) => guarded(diag, Callback::Jacobian, t, s, |s| {
+                system.jacobian(t, cj, y, yp, &mut DenseMatMut::new(s, n, n))
+            }),
+            Storage::Values(v) => guarded(diag, Callback::Jacobian, t, v, |v| {
+                system.jacobian_values(t, cj, y, yp, v)
+            }),
+        })
+    }
 }
 
 /// `IDARootFn`: `gout = g(t, y, yp)`.

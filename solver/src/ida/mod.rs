@@ -53,6 +53,7 @@ impl<S: DaeSystem> sealed::Api for IdaFamily<S> {
         ss_tolerances: named!(IDASStolerances),
         sv_tolerances: named!(IDASVtolerances),
         set_linear_solver: named!(IDASetLinearSolver),
+        set_nonlinear_solver: named!(IDASetNonlinearSolver),
         set_max_step: named!(IDASetMaxStep),
         set_max_num_steps: named!(IDASetMaxNumSteps),
         set_max_ord: named!(IDASetMaxOrd),
@@ -93,6 +94,12 @@ impl<S: DaeSystem> sealed::Api for IdaFamily<S> {
 
     type Options = IdaOptions;
     type Extra = IdaExtra;
+
+    const ADD_DIAGONAL: bool = false;
+
+    fn fixed_point(_o: &IdaOptions) -> Result<Option<i32>, SolverError> {
+        Ok(None)
+    }
 
     fn common(o: &IdaOptions) -> CommonOptions<'_> {
         CommonOptions {
@@ -179,6 +186,7 @@ impl<S: DaeSystem> Ida<S> {
             n: system.len(),
             nroots: system.num_roots(),
             has_jacobian: system.has_jacobian(),
+            pattern: system.jacobian_pattern().map(<[_]>::to_vec),
         };
         validate_inputs(shape.n, t0, &[("y0", y0), ("yp0", yp0)])?;
         Solver::create(system, shape, t0, y0, opts, |ctx| {
