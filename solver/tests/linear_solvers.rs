@@ -301,7 +301,10 @@ fn robertson_is_the_same_with_each_linear_solver() {
         // run's distance from the reference (2.8 units), plus at most one unit for the local
         // errors the moved steps commit differently.
         let w = worst(&y, &exact, 1e-4, 1e-8);
-        assert!(w <= dense + 1.0, "{solver:?}: {w} tolerance units (dense {dense})");
+        assert!(
+            w <= dense + 1.0,
+            "{solver:?}: {w} tolerance units (dense {dense})"
+        );
     }
 }
 

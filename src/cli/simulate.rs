@@ -7,8 +7,8 @@ use clap::Args;
 use fairway::format::SimulationDefaults;
 use fairway::pipeline::{compile_file_with, CompileOptions};
 use fairway::sim::{
-    simulate_into, CompiledModel, Discard, OutputTimes, ParamSet, RunSummary, SimOptions,
-    SolverChoice, VarSelection,
+    simulate_into, CompiledModel, Discard, LinearSolverChoice, OutputTimes, ParamSet, RunSummary,
+    SimOptions, SolverChoice, VarSelection,
 };
 use fairway::units::Dimension;
 
@@ -47,6 +47,10 @@ pub struct SimulateArgs {
     /// Integrator: auto, ida, cvode-bdf, cvode-adams.
     #[arg(long)]
     solver: Option<String>,
+    /// Linear solver of the integrator's Newton iteration: auto (from the Jacobian's size and
+    /// structure), dense, band, sparse (KLU).
+    #[arg(long)]
+    linear_solver: Option<String>,
     /// Largest integrator step (default: the file's, else unbounded).
     #[arg(long)]
     max_step: Option<String>,
@@ -174,6 +178,13 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
         o.solver = SolverChoice::parse(s).ok_or_else(|| {
             usage(anyhow!(
                 "--solver: unknown solver `{s}` (auto, ida, cvode-bdf, cvode-adams)"
+            ))
+        })?;
+    }
+    if let Some(s) = &a.linear_solver {
+        o.linear_solver = LinearSolverChoice::parse(s).ok_or_else(|| {
+            usage(anyhow!(
+                "--linear-solver: unknown linear solver `{s}` (auto, dense, band, sparse)"
             ))
         })?;
     }

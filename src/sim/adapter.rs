@@ -206,6 +206,25 @@ impl DaeSystem for DaeAdapter<'_> {
         Ok(())
     }
 
+    fn jacobian_pattern(&self) -> Option<&[(u32, u32)]> {
+        Some(self.model.jacobian_pattern())
+    }
+
+    fn jacobian_values(
+        &mut self,
+        t: f64,
+        cj: f64,
+        y: &[f64],
+        yp: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        let m = self.model;
+        self.inputs
+            .at(t, y, yp, |ws, at| m.jacobian(ws, at, cj, values));
+        self.inputs.check(Evaluation::Jacobian, t, y, yp, values);
+        Ok(())
+    }
+
     fn num_roots(&self) -> usize {
         self.model.n_roots()
     }
@@ -253,6 +272,24 @@ impl OdeSystem for OdeAdapter<'_> {
         });
         self.inputs
             .check(Evaluation::Jacobian, t, y, &[], jac.as_col_major());
+        Ok(())
+    }
+
+    fn jacobian_pattern(&self) -> Option<&[(u32, u32)]> {
+        Some(self.model.jacobian_pattern())
+    }
+
+    fn jacobian_values(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        _fy: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        let m = self.model;
+        self.inputs
+            .at(t, y, &[], |ws, at| m.jacobian(ws, at, values));
+        self.inputs.check(Evaluation::Jacobian, t, y, &[], values);
         Ok(())
     }
 

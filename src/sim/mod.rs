@@ -1,12 +1,14 @@
 //! Simulation: the compiled model ([`model`]), parameter vectors ([`params`]), its integrator
 //! adapters ([`adapter`]), settings ([`options`]), the simulation loop ([`run`]) with its event
 //! handling (`events`), recording as it goes ([`record`]) and results ([`result`]); linear
-//! analysis about a consistent point ([`linearize`]).
+//! analysis about a consistent point ([`linearize`]); the choice of the Newton iteration's linear
+//! solver ([`linear_solver`]).
 
 pub mod adapter;
 pub mod error;
 mod events;
 mod fault;
+pub mod linear_solver;
 pub mod linearize;
 pub mod model;
 pub mod options;
@@ -18,6 +20,7 @@ mod watch;
 
 pub use crate::reduce::{EventId, FlatVarId, Names, ParamId, ParamInfo, ParamTable, SlotId, Table};
 pub use error::{Chatter, SimError};
+pub use linear_solver::LinearSolverChoice;
 pub use linearize::{Linearization, LinearizeError, Mode};
 pub use model::{CompiledModel, DiscreteInfo, EventInfo};
 pub use options::{

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 
+use super::linear_solver::LinearSolverChoice;
 use crate::reduce::FlatVarId;
 
 /// Which integrator runs the model.
@@ -87,6 +88,9 @@ pub struct SimOptions {
     pub atol_of: Vec<(String, f64)>,
     /// Integrator.
     pub solver: SolverChoice,
+    /// Linear solver of the integrator's Newton iteration (`--linear-solver`; `auto` picks it
+    /// from the Jacobian's size and structure, see [`linear_solver`](super::linear_solver)).
+    pub linear_solver: LinearSolverChoice,
     /// Recorded times.
     pub output: OutputTimes,
     /// Largest step, s (None: the integrator decides).
@@ -127,6 +131,7 @@ impl Default for SimOptions {
             atol: 1e-8,
             atol_of: Vec::new(),
             solver: SolverChoice::Auto,
+            linear_solver: LinearSolverChoice::Auto,
             output: OutputTimes::Interval(1.0 / 500.0),
             max_step: None,
             max_steps: 100_000,

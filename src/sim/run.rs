@@ -140,8 +140,12 @@ fn integrator_options<K>(
 ) -> IdaOptions {
     // Both ways at first; the event handler sets each condition's direction (`sim::events`).
     let directions = vec![0; evaluator.n_roots()];
+    let linear_solver = opts
+        .linear_solver
+        .resolve(evaluator.n_y(), evaluator.jacobian_pattern());
     IdaOptions {
         tol,
+        linear_solver,
         max_step: opts.max_step,
         max_num_steps: Some(opts.max_steps),
         init_step: opts.initial_step,
