@@ -2,7 +2,8 @@
 //! output time, handling events (record, re-initialise, restart, or stop) on the way.
 
 use fairway_solver::{
-    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, SolverError, StepOutcome, Tolerances,
+    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, NonlinearSolver, SolverError, StepOutcome,
+    Tolerances,
 };
 
 use super::adapter::{Adapter, DaeAdapter, Integrator};
@@ -117,7 +118,15 @@ pub fn simulate_from_into(
                 (Method::Bdf, "cvode-bdf")
             };
             let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
-            let o = CvodeOptions::from_ida(method, integrator_options(ode, opts, tol));
+            let mut o = CvodeOptions::from_ida(method, integrator_options(ode, opts, tol));
+            if method == Method::Adams {
+                // Adams is chosen for non-stiff problems, where the corrector converges by plain
+                // iteration: no Jacobian, no factorisation (the ball flight: see
+                // docs/performance.md, "Ball flight").
+                o.nonlinear_solver = NonlinearSolver::FixedPoint {
+                    acceleration: ADAMS_ANDERSON_DEPTH,
+                };
+            }
             let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
             run_loop(model, &mut cv, opts, times, &mut rec, name)
                 .map_err(|e| e.into_sim_error(model, &mut cv, opts))
@@ -127,6 +136,9 @@ pub fn simulate_from_into(
     (run.final_values, run.t_final, run.rows) = rec.finish()?;
     Ok(run)
 }
+
+/// Anderson acceleration depth of the fixed-point iteration of CVODE Adams runs.
+const ADAMS_ANDERSON_DEPTH: u32 = 0;
 
 /// The settings both integrators get from the simulation options (CVODE adds its method): the
 /// one place for a setting that applies to either, such as a linear-solver choice.
