@@ -11,7 +11,10 @@ use std::path::Path;
 
 use fairway::format::Loader;
 use fairway::pipeline::compile_file;
-use fairway::sim::{simulate, OutputTimes, SimOptions, SolverChoice};
+use fairway::sim::{simulate, LinearSolverChoice, OutputTimes, SimOptions, SolverChoice};
+
+#[path = "common/ladder.rs"]
+mod ladder;
 
 /// `(steps, residual or rhs evaluations, Jacobian evaluations, error-test failures,
 /// nonlinear-solver failures)`.
@@ -79,4 +82,59 @@ fn resistor_network_through_cvode_bdf() {
         counts("models/reference/resistor_network.toml", opts),
         (163, 183, 3, 2, 0)
     );
+}
+
+#[test]
+fn pendulum_through_cvode_adams_without_a_jacobian() {
+    // Adams runs use the fixed-point nonlinear solver (sim::run): no Jacobian and no linear
+    // setup. Newton with the dense solver, on the same settings, took 633 steps, 791
+    // right-hand sides, 12 Jacobians, 36 error-test failures and 0 Newton failures: the
+    // fixed-point corrector needs more iterations per step and its convergence limits the step
+    // a little, which a cheap right-hand side pays back (the ball flight is 15-27 % faster,
+    // docs/performance.md).
+    let opts = SimOptions {
+        t_end: 10.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        solver: SolverChoice::CvodeAdams,
+        output: OutputTimes::Interval(0.01),
+        ..SimOptions::default()
+    };
+    assert_eq!(
+        counts("models/reference/pendulum.toml", opts),
+        (754, 1218, 0, 33, 0)
+    );
+}
+
+#[test]
+fn rc_ladder_through_cvode_bdf_dense_and_sparse() {
+    // The 50-segment ladder of tests/common/ladder.rs to 0.5 ms: KLU factorises the same
+    // matrices as dense LU, so both take the same steps.
+    let n = 50;
+    let path = ladder::ladder_path(n);
+    let loader = Loader::new().embed(
+        path.clone(),
+        Box::leak(ladder::ladder_toml(n).into_boxed_str()),
+    );
+    let (_, model) = compile_file(&loader, &path, None).expect("compile");
+    let run = |linear_solver| {
+        let opts = SimOptions {
+            t_end: 0.5e-3,
+            output: OutputTimes::Interval(1e-5),
+            linear_solver,
+            ..SimOptions::default()
+        };
+        let s = simulate(&model, &model.default_parameters(), &opts)
+            .expect("simulate")
+            .stats;
+        (
+            s.steps,
+            s.residual_evals,
+            s.jacobian_evals,
+            s.error_test_failures,
+            s.nonlinear_failures,
+        )
+    };
+    assert_eq!(run(LinearSolverChoice::Dense), (198, 228, 4, 2, 0));
+    assert_eq!(run(LinearSolverChoice::Sparse), (198, 228, 4, 2, 0));
 }
