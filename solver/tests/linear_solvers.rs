@@ -1,5 +1,6 @@
 //! The band and sparse (KLU) linear solvers against the dense one, the checks on a system's
-//! Jacobian pattern, and the fixed-point nonlinear solver.
+//! Jacobian pattern, and the fixed-point nonlinear solver. (The engine's tests/linear_solvers.rs
+//! runs them through IDA too, on Robertson's kinetics and the golfer.)
 //!
 //! Every linear solver is given the same iteration matrix (the systems below fill the dense
 //! matrix and the pattern's values from one formula), so the runs differ only by the round-off
@@ -7,8 +8,8 @@
 //! tolerance.
 
 use fairway_solver::{
-    Atol, CallbackError, Cvode, CvodeOptions, DaeSystem, DenseMatMut, Ida, IdaOptions,
-    LinearSolver, Method, Mode, NonlinearSolver, OdeSystem, SolverError, StepOutcome, Tolerances,
+    Atol, CallbackError, Cvode, CvodeOptions, DenseMatMut, LinearSolver, Method, Mode,
+    NonlinearSolver, OdeSystem, SolverError, StepOutcome, Tolerances,
 };
 
 /// A chain of `n` first-order lags, `y_i' = k (y_{i-1} - 2 y_i + y_{i+1})` with `y_{-1} = 1`
@@ -185,126 +186,6 @@ fn sparse_and_band_solve_a_jacobian_without_diagonal() {
         assert!((cv.y()[0] - c).abs() < 1e-7, "{solver:?}: {:?}", cv.y());
         assert!((cv.y()[1] - s).abs() < 1e-7, "{solver:?}: {:?}", cv.y());
         assert!(cv.stats().jacobian_evals > 0);
-    }
-}
-
-/// Robertson's kinetics as SUNDIALS' `idaRoberts_dns` writes it, with a full 3 x 3 pattern.
-struct Robertson {
-    pattern: Vec<(u32, u32)>,
-}
-
-impl Robertson {
-    fn new() -> Self {
-        let pattern = (0..3).flat_map(|c| (0..3).map(move |r| (r, c))).collect();
-        Robertson { pattern }
-    }
-
-    fn entry(r: u32, c: u32, cj: f64, y: &[f64]) -> f64 {
-        match (r, c) {
-            (0, 0) => -0.04 - cj,
-            (1, 0) => 0.04,
-            (0, 1) => 1.0e4 * y[2],
-            (1, 1) => -1.0e4 * y[2] - 6.0e7 * y[1] - cj,
-            (0, 2) => 1.0e4 * y[1],
-            (1, 2) => -1.0e4 * y[1],
-            _ => 1.0, // row 2: the conservation law
-        }
-    }
-}
-
-impl DaeSystem for Robertson {
-    fn len(&self) -> usize {
-        3
-    }
-    fn residual(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        yp: &[f64],
-        r: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        r[0] = -0.04 * y[0] + 1.0e4 * y[1] * y[2];
-        r[1] = -r[0] - 3.0e7 * y[1] * y[1] - yp[1];
-        r[0] -= yp[0];
-        r[2] = y[0] + y[1] + y[2] - 1.0;
-        Ok(())
-    }
-    fn has_jacobian(&self) -> bool {
-        true
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        cj: f64,
-        y: &[f64],
-        _yp: &[f64],
-        j: &mut DenseMatMut<'_>,
-    ) -> Result<(), CallbackError> {
-        for &(r, c) in &self.pattern {
-            j.set(r as usize, c as usize, Self::entry(r, c, cj, y));
-        }
-        Ok(())
-    }
-    fn jacobian_pattern(&self) -> Option<&[(u32, u32)]> {
-        Some(&self.pattern)
-    }
-    fn jacobian_values(
-        &mut self,
-        _t: f64,
-        cj: f64,
-        y: &[f64],
-        _yp: &[f64],
-        values: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        for (v, &(r, c)) in values.iter_mut().zip(&self.pattern) {
-            *v = Self::entry(r, c, cj, y);
-        }
-        Ok(())
-    }
-}
-
-fn robertson_run(solver: LinearSolver, scale: f64) -> Vec<f64> {
-    let opts = IdaOptions {
-        tol: Tolerances {
-            rtol: 1e-4 * scale,
-            atol: Atol::Vector(vec![1e-8 * scale, 1e-6 * scale, 1e-6 * scale]),
-        },
-        max_num_steps: Some(100_000),
-        linear_solver: solver,
-        ..IdaOptions::default()
-    };
-    let y0 = [1.0, 0.0, 0.0];
-    let yp0 = [-0.04, 0.04, 0.0];
-    let mut ida = Ida::new(Robertson::new(), 0.0, &y0, &yp0, &opts).expect("ida");
-    let mut out = Vec::new();
-    for k in 0..12 {
-        let t = 0.4 * 10f64.powi(k);
-        assert_eq!(
-            ida.solve(t, Mode::Normal).unwrap(),
-            StepOutcome::Reached { t }
-        );
-        out.extend_from_slice(ida.y());
-    }
-    out
-}
-
-#[test]
-fn robertson_is_the_same_with_each_linear_solver() {
-    // The reference: the same problem at tolerances a million times tighter.
-    let exact = robertson_run(LinearSolver::Dense, 1e-6);
-    let dense = worst(&robertson_run(LinearSolver::Dense, 1.0), &exact, 1e-4, 1e-8);
-    for solver in [LinearSolver::Band, LinearSolver::Sparse] {
-        let y = robertson_run(solver, 1.0);
-        // Robertson amplifies round-off: KLU's different pivoting moves a step-size decision, so
-        // the sparse run is not the dense one to the bit (3 tolerance units apart at the worst
-        // of the 36 outputs). Both carry the same global error of the integration: the dense
-        // run's distance from the reference (2.8 units), plus at most one unit for the local
-        // errors the moved steps commit differently.
-        let w = worst(&y, &exact, 1e-4, 1e-8);
-        assert!(
-            w <= dense + 1.0,
-            "{solver:?}: {w} tolerance units (dense {dense})"
-        );
     }
 }
 
