@@ -76,10 +76,11 @@ fn check_atol(a: f64, index: Option<usize>) -> Result<(), SolverError> {
 
 /// The direct linear solver inside the Newton iteration.
 ///
-/// Band and sparse need the system's Jacobian pattern ([`DaeSystem::jacobian_pattern`]
-/// (crate::DaeSystem::jacobian_pattern)) and fill their matrices from its values
-/// ([`DaeSystem::jacobian_values`](crate::DaeSystem::jacobian_values)); a pattern that is out of
-/// range, out of order or repeats an entry is refused when the integrator is created.
+/// Band and sparse need the system's Jacobian pattern
+/// ([`DaeSystem::jacobian_pattern`](crate::DaeSystem::jacobian_pattern)) and fill their matrices
+/// from its values ([`DaeSystem::jacobian_values`](crate::DaeSystem::jacobian_values)); a pattern
+/// that is out of range, out of order or repeats an entry is refused when the integrator is
+/// created.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum LinearSolver {

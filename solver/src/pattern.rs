@@ -2,8 +2,8 @@
 //! solvers derive from it (bandwidths, compressed-sparse-column indices).
 //!
 //! The system hands its structural non-zeros as `(row, col)` pairs in column-major order and
-//! later writes the Jacobian's values in the same order ([`DaeSystem::jacobian_values`]
-//! (crate::DaeSystem::jacobian_values)). That order is exactly the data order of a
+//! later writes the Jacobian's values in the same order
+//! ([`DaeSystem::jacobian_values`](crate::DaeSystem::jacobian_values)). That order is exactly the data order of a
 //! compressed-sparse-column (CSC) matrix, so when the structure SUNDIALS needs is the pattern
 //! itself the values go straight into the matrix. A pattern that is out of range, out of order
 //! or has a duplicate is rejected when the integrator is created ([`SolverError::BadInput`]
