@@ -129,6 +129,7 @@ impl<F: Family> Solver<F> {
                     &y,
                     common.linear_solver,
                     pattern.as_deref(),
+                    has_jacobian,
                     F::ADD_DIAGONAL,
                 )?;
                 (None, Some(ls), fill)

@@ -163,13 +163,15 @@ struct Mat(sys::SUNMatrix);
 
 impl LinearSystem {
     /// Creates the matrix and solver of `kind` for template vector `y` (length `n`). Band and
-    /// sparse need the system's Jacobian `pattern`; `add_diagonal` asks for the diagonal in the
-    /// sparse structure (CVODE, which forms `I - γJ` in place).
+    /// sparse need the system's Jacobian `pattern`, sparse also its Jacobian (`has_jacobian`);
+    /// `add_diagonal` asks for the diagonal in the sparse structure (CVODE, which forms
+    /// `I - γJ` in place).
     pub(crate) fn new(
         ctx: &Context,
         y: &NVec,
         kind: LinearSolver,
         pattern: Option<&[(u32, u32)]>,
+        has_jacobian: bool,
         add_diagonal: bool,
     ) -> Result<(Self, Fill), SolverError> {
         let n = y.as_slice().len();
@@ -211,6 +213,13 @@ impl LinearSystem {
                 (mat, fill)
             }
             LinearSolver::Sparse => {
+                if !has_jacobian {
+                    // SUNDIALS' difference quotients fill dense and band matrices only.
+                    return Err(SolverError::bad_input(
+                        "the sparse linear solver needs the system's Jacobian \
+                         (has_jacobian returned false)",
+                    ));
+                }
                 let p = checked("sparse")?;
                 let csc = p.csc(add_diagonal);
                 let nnz = index_len(csc.rowvals.len().max(1))?;

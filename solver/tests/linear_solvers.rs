@@ -90,17 +90,22 @@ impl OdeSystem for Chain {
     }
 }
 
-fn chain_run(solver: LinearSolver) -> (Vec<f64>, u64) {
-    let n = 60;
-    let opts = CvodeOptions {
+/// BDF with `solver`, tolerances `rtol` and `atol`, and room for many steps.
+fn options(rtol: f64, atol: f64, solver: LinearSolver) -> CvodeOptions {
+    CvodeOptions {
         tol: Tolerances {
-            rtol: 1e-8,
-            atol: Atol::Scalar(1e-10),
+            rtol,
+            atol: Atol::Scalar(atol),
         },
         max_num_steps: Some(100_000),
         linear_solver: solver,
         ..CvodeOptions::default()
-    };
+    }
+}
+
+fn chain_run(solver: LinearSolver) -> (Vec<f64>, u64) {
+    let n = 60;
+    let opts = options(1e-8, 1e-10, solver);
     let mut cv = Cvode::new(Chain::new(n, 1e4), 0.0, &vec![0.0; n], &opts).expect("cvode");
     let mut out = Vec::new();
     for k in 1..=4 {
@@ -170,15 +175,7 @@ impl OdeSystem for Rotation {
 #[test]
 fn sparse_and_band_solve_a_jacobian_without_diagonal() {
     for solver in [LinearSolver::Sparse, LinearSolver::Band] {
-        let opts = CvodeOptions {
-            tol: Tolerances {
-                rtol: 1e-10,
-                atol: Atol::Scalar(1e-12),
-            },
-            max_num_steps: Some(100_000),
-            linear_solver: solver,
-            ..CvodeOptions::default()
-        };
+        let opts = options(1e-10, 1e-12, solver);
         let mut cv = Cvode::new(Rotation([(1, 0), (0, 1)]), 0.0, &[1.0, 0.0], &opts).unwrap();
         cv.solve(2.0, Mode::Normal).unwrap();
         // BDF at rtol 1e-10 over a third of a period: the global error is a few 1e-9.
@@ -219,7 +216,7 @@ fn a_wrong_pattern_entry_is_an_error() {
 }
 
 #[test]
-fn band_and_sparse_need_a_pattern() {
+fn band_needs_a_pattern_and_sparse_a_jacobian() {
     struct NoPattern;
     impl OdeSystem for NoPattern {
         fn len(&self) -> usize {
@@ -236,7 +233,11 @@ fn band_and_sparse_need_a_pattern() {
             ..CvodeOptions::default()
         };
         let err = Cvode::new(NoPattern, 0.0, &[1.0], &opts).unwrap_err();
-        assert!(err.to_string().contains("Jacobian pattern"), "{err}");
+        let need = match solver {
+            LinearSolver::Sparse => "needs the system's Jacobian",
+            _ => "Jacobian pattern",
+        };
+        assert!(err.to_string().contains(need), "{err}");
     }
 }
 
@@ -245,14 +246,8 @@ fn fixed_point_adams_needs_no_jacobian() {
     let run = |nls: NonlinearSolver| {
         let opts = CvodeOptions {
             method: Method::Adams,
-            tol: Tolerances {
-                rtol: 1e-10,
-                atol: Atol::Scalar(1e-12),
-            },
-            max_num_steps: Some(100_000),
-            linear_solver: LinearSolver::Sparse,
             nonlinear_solver: nls,
-            ..CvodeOptions::default()
+            ..options(1e-10, 1e-12, LinearSolver::Sparse)
         };
         let mut cv = Cvode::new(Rotation([(1, 0), (0, 1)]), 0.0, &[1.0, 0.0], &opts).unwrap();
         cv.solve(2.0, Mode::Normal).unwrap();
