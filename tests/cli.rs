@@ -215,3 +215,35 @@ fn the_built_in_model_runs_without_a_file() {
     let vc = json["final"]["capacitor.v"].as_f64().expect("capacitor.v");
     assert!((vc - 10.0).abs() < 0.07, "v_C = {vc}");
 }
+
+#[test]
+fn simulate_takes_each_linear_solver_and_refuses_an_unknown_one() {
+    let robertson = repo_path("models/reference/robertson.toml");
+    let run = |ls: &str| {
+        fairway(&[
+            "simulate",
+            path_str(&robertson),
+            "--json",
+            "--linear-solver",
+            ls,
+        ])
+    };
+    let final_y3 = |out: &Output| -> f64 {
+        let json: serde_json::Value = serde_json::from_str(&assert_ok(out)).expect("valid JSON");
+        assert_eq!(json["solver"], "ida");
+        json["final"]["y3"].as_f64().expect("y3")
+    };
+    let dense = final_y3(&run("dense"));
+    for ls in ["auto", "band", "sparse"] {
+        // y3 -> 1 at 4e10 s; the file's rtol 1e-4 bounds each run's error in it (and
+        // tests/linear_solvers.rs compares the trajectories).
+        assert_rel(ls, final_y3(&run(ls)), dense, 1e-4);
+    }
+    let out = run("klu");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--linear-solver: unknown linear solver `klu`"),
+        "{stderr}"
+    );
+}
