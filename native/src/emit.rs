@@ -1,0 +1,369 @@
+//! A [`TapeDesc`] → Cranelift IR: one basic block, one SSA value per instruction.
+//!
+//! Constants become immediates, inputs are loaded from their array where they are read (a load
+//! costs what a spill reload costs, and keeps no value alive across the body), temporaries live
+//! in SSA values, and a result is stored to its register slot by the last instruction writing
+//! that slot, so no value must survive to the end of the function.
+
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{types, AbiParam, Function, InstBuilder, MemFlags, Signature, Value};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::JITModule;
+use cranelift_module::Module;
+
+use crate::{Needs, NativeError, Op, Slot, Source, TapeDesc};
+
+/// What a slot holds before the body runs.
+#[derive(Clone, Copy)]
+enum Kind {
+    Temp,
+    Const(f64),
+    Input(Source),
+}
+
+fn kinds(tape: &TapeDesc<'_>, n_slots: usize) -> Result<Vec<Kind>, NativeError> {
+    let mut kinds = vec![Kind::Temp; n_slots];
+    for (k, &c) in kinds.iter_mut().zip(tape.consts) {
+        *k = Kind::Const(c);
+    }
+    for &(s, src) in tape.inputs {
+        let k = &mut kinds[s as usize];
+        if !matches!(k, Kind::Temp) {
+            return Err(NativeError::Invalid(format!(
+                "input slot {s} is also a constant's or another input's"
+            )));
+        }
+        *k = Kind::Input(src);
+    }
+    Ok(kinds)
+}
+
+/// The register operands of `op`.
+fn operands(op: &Op) -> impl Iterator<Item = Slot> {
+    use Op::*;
+    let v: [Option<Slot>; 3] = match *op {
+        Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) | Call2(_, a, b) | Lt(a, b) | Le(a, b) => {
+            [Some(a), Some(b), None]
+        }
+        MulAdd(a, b, c)
+        | MulSub(a, b, c)
+        | NegMulAdd(a, b, c)
+        | AddDiv(a, b, c)
+        | SubDiv(a, b, c)
+        | DivSub(a, b, c)
+        | MulDiff(a, b, c)
+        | Select(a, b, c) => [Some(a), Some(b), Some(c)],
+        Neg(a) | Abs(a) | Sqrt(a) | Square(a) | Cube(a) | Call1(_, a) | CallPowI(_, a, _) => {
+            [Some(a), None, None]
+        }
+        SelectMode(_, t, o) => [Some(t), Some(o), None],
+    };
+    v.into_iter().flatten()
+}
+
+/// Number of slots the description names (largest slot plus one).
+fn n_slots(tape: &TapeDesc<'_>) -> usize {
+    let mut n = tape.consts.len();
+    let mut see = |s: Slot| n = n.max(s as usize + 1);
+    tape.inputs.iter().for_each(|&(s, _)| see(s));
+    tape.dests.iter().for_each(|&s| see(s));
+    tape.results.iter().for_each(|&s| see(s));
+    tape.ops.iter().flat_map(operands).for_each(see);
+    n
+}
+
+/// Checks the description and returns the slice lengths its function reads and writes.
+pub(crate) fn needs(tape: &TapeDesc<'_>) -> Result<Needs, NativeError> {
+    if tape.dests.len() != tape.ops.len() {
+        return Err(NativeError::Invalid(format!(
+            "{} destinations for {} instructions",
+            tape.dests.len(),
+            tape.ops.len()
+        )));
+    }
+    let n = n_slots(tape);
+    let kinds = kinds(tape, n)?;
+    let mut written = vec![false; n];
+    let mut needs = Needs::default();
+    for (op, &d) in tape.ops.iter().zip(tape.dests) {
+        for s in operands(op) {
+            if matches!(kinds[s as usize], Kind::Temp) && !written[s as usize] {
+                return Err(NativeError::Invalid(format!("slot {s} read before written")));
+            }
+        }
+        if !matches!(kinds[d as usize], Kind::Temp) {
+            return Err(NativeError::Invalid(format!(
+                "instruction writes constant or input slot {d}"
+            )));
+        }
+        written[d as usize] = true;
+        if let Op::SelectMode(k, _, _) = *op {
+            needs.modes = needs.modes.max(k as usize + 1);
+        }
+    }
+    for &r in tape.results {
+        if matches!(kinds[r as usize], Kind::Temp) && !written[r as usize] {
+            return Err(NativeError::Invalid(format!("result slot {r} never written")));
+        }
+        needs.regs = needs.regs.max(r as usize + 1);
+    }
+    for &(_, src) in tape.inputs {
+        match src {
+            Source::Y(i) => needs.y = needs.y.max(i as usize + 1),
+            Source::Yp(i) => needs.yp = needs.yp.max(i as usize + 1),
+            Source::P(i) => needs.p = needs.p.max(i as usize + 1),
+            Source::Time => {}
+        }
+    }
+    Ok(needs)
+}
+
+/// `(regs, y, yp, p, t, modes)`, nothing returned, in the host's default calling convention.
+pub(crate) fn signature(module: &JITModule) -> Signature {
+    let ptr = module.target_config().pointer_type();
+    let mut sig = module.make_signature();
+    for ty in [ptr, ptr, ptr, ptr, types::F64, ptr] {
+        sig.params.push(AbiParam::new(ty));
+    }
+    sig
+}
+
+/// Byte offset of element `i` of an `f64` array.
+fn offset(i: usize) -> Result<i32, NativeError> {
+    i.checked_mul(8)
+        .and_then(|b| i32::try_from(b).ok())
+        .ok_or_else(|| NativeError::Invalid(format!("index {i} too large for an offset")))
+}
+
+/// Writes the body of `tape` into `func` (whose signature is already [`signature`]).
+pub(crate) fn body(
+    module: &JITModule,
+    tape: &TapeDesc<'_>,
+    func: &mut Function,
+    fctx: &mut FunctionBuilderContext,
+) -> Result<(), NativeError> {
+    let ptr_ty = module.target_config().pointer_type();
+    let call_conv = module.isa().default_call_conv();
+    let n = n_slots(tape);
+    let kinds = kinds(tape, n)?;
+    let mut is_result = vec![false; n];
+    for &r in tape.results {
+        is_result[r as usize] = true;
+    }
+    // The last instruction writing each slot: the one whose value a result slot keeps.
+    let mut last_writer = vec![usize::MAX; n];
+    for (k, &d) in tape.dests.iter().enumerate() {
+        last_writer[d as usize] = k;
+    }
+
+    let mut b = FunctionBuilder::new(func, fctx);
+    let block = b.create_block();
+    b.append_block_params_for_function_params(block);
+    b.switch_to_block(block);
+    b.seal_block(block);
+    let params = b.block_params(block).to_vec();
+    let (regs, y, yp, p, t, modes) = (
+        params[0], params[1], params[2], params[3], params[4], params[5],
+    );
+    let input_flags = MemFlags::trusted().with_readonly();
+    let regs_flags = MemFlags::trusted();
+
+    let sig_of = |args: &[types::Type]| {
+        let mut s = Signature::new(call_conv);
+        s.params.extend(args.iter().map(|&t| AbiParam::new(t)));
+        s.returns.push(AbiParam::new(types::F64));
+        s
+    };
+    let sig1 = b.import_signature(sig_of(&[types::F64]));
+    let sig2 = b.import_signature(sig_of(&[types::F64, types::F64]));
+    let sig_powi = b.import_signature(sig_of(&[types::F64, types::I32]));
+
+    let inputs = Inputs {
+        kinds: &kinds,
+        y,
+        yp,
+        p,
+        t,
+        flags: input_flags,
+    };
+    let mut temps: Vec<Option<Value>> = vec![None; n];
+
+    // Results that are constants or inputs are stored first.
+    for (s, &r) in is_result.iter().enumerate() {
+        if r && !matches!(kinds[s], Kind::Temp) {
+            let v = inputs.read(&mut b, &temps, s as Slot)?;
+            b.ins().store(regs_flags, v, regs, offset(s)?);
+        }
+    }
+
+    for (k, (op, &d)) in tape.ops.iter().zip(tape.dests).enumerate() {
+        macro_rules! r {
+            ($s:expr) => {
+                inputs.read(&mut b, &temps, $s)
+            };
+        }
+        let v = match *op {
+            Op::Add(a0, a1) => {
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                b.ins().fadd(x, y)
+            }
+            Op::Sub(a0, a1) => {
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                b.ins().fsub(x, y)
+            }
+            Op::Mul(a0, a1) => {
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                b.ins().fmul(x, y)
+            }
+            Op::Div(a0, a1) => {
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                b.ins().fdiv(x, y)
+            }
+            Op::MulAdd(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let m = b.ins().fmul(x, y);
+                b.ins().fadd(m, z)
+            }
+            Op::MulSub(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let m = b.ins().fmul(x, y);
+                b.ins().fsub(m, z)
+            }
+            Op::NegMulAdd(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let m = b.ins().fmul(x, y);
+                b.ins().fsub(z, m)
+            }
+            Op::AddDiv(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let q = b.ins().fdiv(y, z);
+                b.ins().fadd(x, q)
+            }
+            Op::SubDiv(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let q = b.ins().fdiv(y, z);
+                b.ins().fsub(x, q)
+            }
+            Op::DivSub(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let q = b.ins().fdiv(x, y);
+                b.ins().fsub(q, z)
+            }
+            Op::MulDiff(a0, a1, a2) => {
+                let (x, y, z) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let dlt = b.ins().fsub(y, z);
+                b.ins().fmul(x, dlt)
+            }
+            Op::Neg(a0) => {
+                let x = r!(a0)?;
+                b.ins().fneg(x)
+            }
+            Op::Abs(a0) => {
+                let x = r!(a0)?;
+                b.ins().fabs(x)
+            }
+            Op::Sqrt(a0) => {
+                let x = r!(a0)?;
+                b.ins().sqrt(x)
+            }
+            Op::Square(a0) => {
+                let x = r!(a0)?;
+                b.ins().fmul(x, x)
+            }
+            Op::Cube(a0) => {
+                let x = r!(a0)?;
+                let sq = b.ins().fmul(x, x);
+                b.ins().fmul(sq, x)
+            }
+            Op::Call1(f, a0) => {
+                let x = r!(a0)?;
+                let callee = b.ins().iconst(ptr_ty, f as usize as i64);
+                let call = b.ins().call_indirect(sig1, callee, &[x]);
+                b.inst_results(call)[0]
+            }
+            Op::Call2(f, a0, a1) => {
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                let callee = b.ins().iconst(ptr_ty, f as usize as i64);
+                let call = b.ins().call_indirect(sig2, callee, &[x, y]);
+                b.inst_results(call)[0]
+            }
+            Op::CallPowI(f, a0, e) => {
+                let x = r!(a0)?;
+                let e = b.ins().iconst(types::I32, i64::from(e));
+                let callee = b.ins().iconst(ptr_ty, f as usize as i64);
+                let call = b.ins().call_indirect(sig_powi, callee, &[x, e]);
+                b.inst_results(call)[0]
+            }
+            Op::Lt(a0, a1) | Op::Le(a0, a1) => {
+                let cc = if matches!(op, Op::Lt(..)) {
+                    FloatCC::LessThan
+                } else {
+                    FloatCC::LessThanOrEqual
+                };
+                let (x, y) = (r!(a0)?, r!(a1)?);
+                let c = b.ins().fcmp(cc, x, y);
+                let one = b.ins().f64const(1.0);
+                let zero = b.ins().f64const(0.0);
+                b.ins().select(c, one, zero)
+            }
+            Op::Select(a0, a1, a2) => {
+                let (c, x, y) = (r!(a0)?, r!(a1)?, r!(a2)?);
+                let zero = b.ins().f64const(0.0);
+                // `NotEqual` is "unordered or not equal", Rust's `!=`: a NaN condition picks
+                // `then`, as in the interpreter.
+                let ne = b.ins().fcmp(FloatCC::NotEqual, c, zero);
+                b.ins().select(ne, x, y)
+            }
+            Op::SelectMode(m, a1, a2) => {
+                let (x, y) = (r!(a1)?, r!(a2)?);
+                let off = i32::try_from(m)
+                    .map_err(|_| NativeError::Invalid(format!("mode {m} too large")))?;
+                let flag = b.ins().load(types::I8, input_flags, modes, off);
+                b.ins().select(flag, x, y)
+            }
+        };
+        temps[d as usize] = Some(v);
+        if is_result[d as usize] && last_writer[d as usize] == k {
+            b.ins().store(regs_flags, v, regs, offset(d as usize)?);
+        }
+    }
+    b.ins().return_(&[]);
+    b.finalize();
+    Ok(())
+}
+
+/// Reads slot values inside the body being built.
+struct Inputs<'k> {
+    kinds: &'k [Kind],
+    y: Value,
+    yp: Value,
+    p: Value,
+    t: Value,
+    flags: MemFlags,
+}
+
+impl Inputs<'_> {
+    /// The current value of slot `s`: an immediate, a load from an input array, or the SSA value
+    /// of the last instruction that wrote it.
+    fn read(
+        &self,
+        b: &mut FunctionBuilder<'_>,
+        temps: &[Option<Value>],
+        s: Slot,
+    ) -> Result<Value, NativeError> {
+        let (base, i) = match self.kinds[s as usize] {
+            Kind::Const(c) => return Ok(b.ins().f64const(c)),
+            Kind::Input(Source::Time) => return Ok(self.t),
+            Kind::Input(Source::Y(i)) => (self.y, i),
+            Kind::Input(Source::Yp(i)) => (self.yp, i),
+            Kind::Input(Source::P(i)) => (self.p, i),
+            Kind::Temp => {
+                return temps[s as usize].ok_or_else(|| {
+                    NativeError::Invalid(format!("slot {s} read before written"))
+                })
+            }
+        };
+        Ok(b.ins()
+            .load(types::F64, self.flags, base, offset(i as usize)?))
+    }
+}

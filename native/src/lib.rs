@@ -1,0 +1,316 @@
+//! Machine code for Fairway's evaluation tapes, made with the Cranelift JIT.
+//!
+//! The root crate (`fairway`) forbids `unsafe`; this crate holds the two unsafe things a JIT
+//! needs, behind a safe API: executable memory (owned by a [`Library`], freed when it drops) and
+//! calls through the generated function pointers (checked against the lengths each function was
+//! compiled to read).
+//!
+//! The input is backend-neutral: a [`TapeDesc`] is a straight-line program over one register
+//! file, `[constants | inputs | temporaries]`, with the instruction set of Fairway's interpreter
+//! ([`Op`]). The generated function keeps temporaries in machine registers (Cranelift's register
+//! allocator spills what does not fit), reads inputs straight from `y`, `y'` and `p`, and writes
+//! only the result slots of the register file, so the caller reads results exactly where the
+//! interpreter leaves them.
+//!
+//! Bit-for-bit agreement with the interpreter is by construction: `+ - * /`, negation, `|x|`
+//! and `sqrt` are the IEEE-754 operations (one rounding each, no fused multiply-add: Cranelift
+//! fuses nothing it is not asked to), comparisons are ordered like Rust's, and every other
+//! function (`sin`, `exp`, `pow`, `min`, `atan2`, ...) is a call to the caller's own
+//! `extern "C"` function, which calls the same Rust implementation the interpreter calls.
+
+mod emit;
+
+use std::fmt;
+
+use cranelift_codegen::isa::OwnedTargetIsa;
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{default_libcall_names, Module};
+use thiserror::Error;
+
+/// Index of a register.
+pub type Slot = u32;
+
+/// A function of one argument the generated code calls (`sin`, `exp`, ...).
+pub type Unary = extern "C" fn(f64) -> f64;
+/// A function of two arguments the generated code calls (`atan2`, `pow`, `min`, ...).
+pub type Binary = extern "C" fn(f64, f64) -> f64;
+/// `x^n` for an integer `n` (the caller's `powi`).
+pub type PowI = extern "C" fn(f64, i32) -> f64;
+
+/// One instruction. Operands are register slots; the destination is the instruction's entry in
+/// [`TapeDesc::dests`].
+#[derive(Clone, Copy, Debug)]
+pub enum Op {
+    /// `a + b`
+    Add(Slot, Slot),
+    /// `a - b`
+    Sub(Slot, Slot),
+    /// `a * b`
+    Mul(Slot, Slot),
+    /// `a / b`
+    Div(Slot, Slot),
+    /// `a * b + c`, two roundings
+    MulAdd(Slot, Slot, Slot),
+    /// `a * b - c`, two roundings
+    MulSub(Slot, Slot, Slot),
+    /// `c - a * b`, two roundings
+    NegMulAdd(Slot, Slot, Slot),
+    /// `a + b / c`
+    AddDiv(Slot, Slot, Slot),
+    /// `a - b / c`
+    SubDiv(Slot, Slot, Slot),
+    /// `a / b - c`
+    DivSub(Slot, Slot, Slot),
+    /// `a * (b - c)`
+    MulDiff(Slot, Slot, Slot),
+    /// `-a` (flips the sign bit)
+    Neg(Slot),
+    /// `|a|` (clears the sign bit)
+    Abs(Slot),
+    /// `sqrt a`, correctly rounded
+    Sqrt(Slot),
+    /// `a * a`
+    Square(Slot),
+    /// `(a * a) * a`
+    Cube(Slot),
+    /// `f(a)`
+    Call1(Unary, Slot),
+    /// `f(a, b)`
+    Call2(Binary, Slot, Slot),
+    /// `f(a, n)`
+    CallPowI(PowI, Slot, i32),
+    /// `1.0` if `a < b` else `0.0` (false when either is NaN)
+    Lt(Slot, Slot),
+    /// `1.0` if `a <= b` else `0.0` (false when either is NaN)
+    Le(Slot, Slot),
+    /// `t` if `c != 0.0` (NaN included) else `o`: `Select(c, t, o)`
+    Select(Slot, Slot, Slot),
+    /// `t` if `modes[k]` else `o`: `SelectMode(k, t, o)`
+    SelectMode(u32, Slot, Slot),
+}
+
+/// Where an input slot's value comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// `y[index]`
+    Y(u32),
+    /// `y'[index]`
+    Yp(u32),
+    /// `p[index]`
+    P(u32),
+    /// `t`
+    Time,
+}
+
+/// A straight-line program over one register file (see the crate docs).
+#[derive(Clone, Copy, Debug)]
+pub struct TapeDesc<'a> {
+    /// Slot `i` holds the constant `consts[i]`.
+    pub consts: &'a [f64],
+    /// `(slot, source)`: the slot holds that input; each slot at most once, none a constant's.
+    pub inputs: &'a [(Slot, Source)],
+    /// The body, in order.
+    pub ops: &'a [Op],
+    /// Destination slot of each op, `dests.len() == ops.len()`.
+    pub dests: &'a [Slot],
+    /// Slots holding the results, written to the register file.
+    pub results: &'a [Slot],
+}
+
+/// Why a tape could not be compiled.
+#[derive(Debug, Error)]
+pub enum NativeError {
+    /// This host's instruction set is not one Cranelift generates code for.
+    #[error("Cranelift does not support this host: {0}")]
+    UnsupportedHost(String),
+    /// Cranelift rejected a setting or failed while compiling or mapping the code.
+    #[error("Cranelift failed: {0}")]
+    Cranelift(String),
+    /// The description is inconsistent (an operand read before any instruction wrote it, say).
+    #[error("invalid tape: {0}")]
+    Invalid(String),
+}
+
+/// The smallest slice lengths a compiled function may be called with, found by reading its
+/// description (so the safety of a call does not depend on the caller's bookkeeping).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Needs {
+    regs: usize,
+    y: usize,
+    yp: usize,
+    p: usize,
+    modes: usize,
+}
+
+/// The generated function: `(regs, y, yp, p, t, modes)`.
+type Entry = unsafe extern "C" fn(*mut f64, *const f64, *const f64, *const f64, f64, *const u8);
+
+struct Function {
+    entry: Entry,
+    needs: Needs,
+}
+
+/// Machine code for a set of tapes, compiled together into one block of executable memory.
+///
+/// Immutable once made: `Send + Sync`, callable from any number of threads at once, and no call
+/// allocates.
+pub struct Library {
+    functions: Vec<Function>,
+    /// Owns the executable memory the entries point into; `None` only while dropping.
+    module: Option<JITModule>,
+}
+
+// SAFETY: after `Library::compile` returns, the module is never used through `&self` (only the
+// finalized, read-only machine code is, by calling `entry`), and it is touched again only by
+// `Drop`, which has exclusive access. The generated code itself is reentrant: it keeps no state
+// between calls and writes only the caller's `regs` slice.
+unsafe impl Send for Library {}
+// SAFETY: as for `Send`: shared references only call the immutable machine code.
+unsafe impl Sync for Library {}
+
+impl fmt::Debug for Library {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Library")
+            .field("functions", &self.functions.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Drop for Library {
+    fn drop(&mut self) {
+        if let Some(module) = self.module.take() {
+            self.functions.clear();
+            // SAFETY: the entries pointing into this memory were just dropped, and no call can be
+            // running (`drop` has exclusive access to the library).
+            unsafe { module.free_memory() };
+        }
+    }
+}
+
+/// The host's code generator, or why there is none.
+fn host_isa() -> Result<OwnedTargetIsa, NativeError> {
+    let mut flags = settings::builder();
+    let set = |f: &mut settings::Builder, k: &str, v: &str| {
+        f.set(k, v)
+            .map_err(|e| NativeError::Cranelift(format!("{k}={v}: {e}")))
+    };
+    // Required by cranelift-jit (absolute relocations, long-range calls).
+    set(&mut flags, "use_colocated_libcalls", "false")?;
+    set(&mut flags, "is_pic", "false")?;
+    set(&mut flags, "opt_level", "speed")?;
+    // The verifier checks Cranelift's own invariants and costs compile time on every model;
+    // the tests cover the generated code against the interpreter instead.
+    set(&mut flags, "enable_verifier", "false")?;
+    let isa = cranelift_native::builder().map_err(|m| NativeError::UnsupportedHost(m.into()))?;
+    isa.finish(settings::Flags::new(flags))
+        .map_err(|e| NativeError::Cranelift(e.to_string()))
+}
+
+/// Whether machine code can be made on this host (`Err` says why not).
+pub fn host_supported() -> Result<(), NativeError> {
+    host_isa().map(drop)
+}
+
+impl Library {
+    /// Compiles each of `tapes` to one function (function `i` is tape `i`).
+    ///
+    /// # Errors
+    /// [`NativeError::UnsupportedHost`] on a host Cranelift cannot generate code for;
+    /// [`NativeError::Invalid`] for an inconsistent description; [`NativeError::Cranelift`] if
+    /// code generation or mapping the memory fails.
+    pub fn compile(tapes: &[TapeDesc<'_>]) -> Result<Self, NativeError> {
+        let isa = host_isa()?;
+        let mut module = JITModule::new(JITBuilder::with_isa(isa, default_libcall_names()));
+        let mut ids = Vec::with_capacity(tapes.len());
+        let mut ctx = module.make_context();
+        let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
+        for tape in tapes {
+            let needs = emit::needs(tape)?;
+            ctx.func.signature = emit::signature(&module);
+            emit::body(&module, tape, &mut ctx.func, &mut fctx)?;
+            let id = module
+                .declare_anonymous_function(&ctx.func.signature)
+                .map_err(|e| NativeError::Cranelift(e.to_string()))?;
+            module
+                .define_function(id, &mut ctx)
+                .map_err(|e| NativeError::Cranelift(format!("{e:?}")))?;
+            module.clear_context(&mut ctx);
+            ids.push((id, needs));
+        }
+        module
+            .finalize_definitions()
+            .map_err(|e| NativeError::Cranelift(e.to_string()))?;
+        let functions = ids
+            .into_iter()
+            .map(|(id, needs)| {
+                let ptr = module.get_finalized_function(id);
+                // SAFETY: `ptr` is the finalized code of a function whose Cranelift signature
+                // (`emit::signature`) is `Entry`'s in the host's default calling convention,
+                // which is the C convention `extern "C"` means on this target.
+                let entry = unsafe { std::mem::transmute::<*const u8, Entry>(ptr) };
+                Function { entry, needs }
+            })
+            .collect();
+        Ok(Self {
+            functions,
+            module: Some(module),
+        })
+    }
+
+    /// Number of compiled functions.
+    pub fn len(&self) -> usize {
+        self.functions.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.functions.is_empty()
+    }
+
+    /// Runs function `i`: reads `y`, `yp`, `p`, `t` and `modes` and writes the result slots of
+    /// `regs` (the other slots are left as they were).
+    ///
+    /// # Panics
+    /// If `i` is out of range, or a slice is shorter than what function `i` reads or writes.
+    #[inline]
+    pub fn run(
+        &self,
+        i: usize,
+        regs: &mut [f64],
+        y: &[f64],
+        yp: &[f64],
+        p: &[f64],
+        t: f64,
+        modes: &[bool],
+    ) {
+        let f = &self.functions[i];
+        let n = f.needs;
+        assert!(
+            regs.len() >= n.regs
+                && y.len() >= n.y
+                && yp.len() >= n.yp
+                && p.len() >= n.p
+                && modes.len() >= n.modes,
+            "native tape {i} called with slices shorter than it reads or writes: {n:?}"
+        );
+        // SAFETY: the code only reads `y[..n.y]`, `yp[..n.yp]`, `p[..n.p]`, `modes[..n.modes]`
+        // (one byte per `bool`, 0 or 1) and writes `regs[..n.regs]` (`emit::needs` computed
+        // these bounds from the same description `emit::body` generated the code from), all
+        // checked just above; it keeps no pointer after returning. The memory it lives in is
+        // owned by `self`, so it is still mapped.
+        unsafe {
+            (f.entry)(
+                regs.as_mut_ptr(),
+                y.as_ptr(),
+                yp.as_ptr(),
+                p.as_ptr(),
+                t,
+                modes.as_ptr().cast::<u8>(),
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
