@@ -11,7 +11,9 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
 use cranelift_module::Module;
 
-use crate::{Needs, NativeError, Op, Slot, Source, TapeDesc};
+use std::ops::Range;
+
+use crate::{NativeError, Needs, Op, Slot, Source, TapeDesc};
 
 /// What a slot holds before the body runs.
 #[derive(Clone, Copy)]
@@ -88,7 +90,9 @@ pub(crate) fn needs(tape: &TapeDesc<'_>) -> Result<Needs, NativeError> {
     for (op, &d) in tape.ops.iter().zip(tape.dests) {
         for s in operands(op) {
             if matches!(kinds[s as usize], Kind::Temp) && !written[s as usize] {
-                return Err(NativeError::Invalid(format!("slot {s} read before written")));
+                return Err(NativeError::Invalid(format!(
+                    "slot {s} read before written"
+                )));
             }
         }
         if !matches!(kinds[d as usize], Kind::Temp) {
@@ -103,7 +107,9 @@ pub(crate) fn needs(tape: &TapeDesc<'_>) -> Result<Needs, NativeError> {
     }
     for &r in tape.results {
         if matches!(kinds[r as usize], Kind::Temp) && !written[r as usize] {
-            return Err(NativeError::Invalid(format!("result slot {r} never written")));
+            return Err(NativeError::Invalid(format!(
+                "result slot {r} never written"
+            )));
         }
         needs.regs = needs.regs.max(r as usize + 1);
     }
@@ -135,26 +141,71 @@ fn offset(i: usize) -> Result<i32, NativeError> {
         .ok_or_else(|| NativeError::Invalid(format!("index {i} too large for an offset")))
 }
 
-/// Writes the body of `tape` into `func` (whose signature is already [`signature`]).
+/// What every chunk of one tape needs to know about the whole tape.
+pub(crate) struct Plan {
+    kinds: Vec<Kind>,
+    is_result: Vec<bool>,
+    /// The last instruction writing each slot: the one whose value a result slot keeps.
+    last_writer: Vec<usize>,
+    /// The last instruction reading the value of each instruction (its own index if none).
+    last_read: Vec<usize>,
+}
+
+impl Plan {
+    pub(crate) fn new(tape: &TapeDesc<'_>) -> Result<Self, NativeError> {
+        let n = n_slots(tape);
+        let kinds = kinds(tape, n)?;
+        let mut is_result = vec![false; n];
+        for &r in tape.results {
+            is_result[r as usize] = true;
+        }
+        let mut last_writer = vec![usize::MAX; n];
+        let mut last_read: Vec<usize> = (0..tape.ops.len()).collect();
+        for (k, (op, &d)) in tape.ops.iter().zip(tape.dests).enumerate() {
+            for s in operands(op) {
+                if let Some(w) = last_writer
+                    .get(s as usize)
+                    .copied()
+                    .filter(|&w| w != usize::MAX)
+                {
+                    last_read[w] = k;
+                }
+            }
+            last_writer[d as usize] = k;
+        }
+        Ok(Self {
+            kinds,
+            is_result,
+            last_writer,
+            last_read,
+        })
+    }
+}
+
+/// Writes instructions `range` of `tape` into `func` (whose signature is already
+/// [`signature`]). A value read by a later chunk, and a result, is stored to its register
+/// slot; a value of an earlier chunk is loaded from its slot (the slots were allocated by
+/// liveness, so a slot keeps its value until its last reader has run). The first chunk also
+/// stores the results that are constants or inputs.
 pub(crate) fn body(
     module: &JITModule,
     tape: &TapeDesc<'_>,
+    plan: &Plan,
+    range: Range<usize>,
     func: &mut Function,
     fctx: &mut FunctionBuilderContext,
 ) -> Result<(), NativeError> {
     let ptr_ty = module.target_config().pointer_type();
     let call_conv = module.isa().default_call_conv();
-    let n = n_slots(tape);
-    let kinds = kinds(tape, n)?;
-    let mut is_result = vec![false; n];
-    for &r in tape.results {
-        is_result[r as usize] = true;
-    }
-    // The last instruction writing each slot: the one whose value a result slot keeps.
-    let mut last_writer = vec![usize::MAX; n];
-    for (k, &d) in tape.dests.iter().enumerate() {
-        last_writer[d as usize] = k;
-    }
+    let Plan {
+        kinds,
+        is_result,
+        last_writer,
+        last_read,
+    } = plan;
+    let n = kinds.len();
+    let first = range.start == 0;
+    let end = range.end;
 
     let mut b = FunctionBuilder::new(func, fctx);
     let block = b.create_block();
@@ -179,7 +230,8 @@ pub(crate) fn body(
     let sig_powi = b.import_signature(sig_of(&[types::F64, types::I32]));
 
     let inputs = Inputs {
-        kinds: &kinds,
+        kinds,
+        regs,
         y,
         yp,
         p,
@@ -190,16 +242,17 @@ pub(crate) fn body(
 
     // Results that are constants or inputs are stored first.
     for (s, &r) in is_result.iter().enumerate() {
-        if r && !matches!(kinds[s], Kind::Temp) {
-            let v = inputs.read(&mut b, &temps, s as Slot)?;
+        if first && r && !matches!(kinds[s], Kind::Temp) {
+            let v = inputs.read(&mut b, &mut temps, s as Slot)?;
             b.ins().store(regs_flags, v, regs, offset(s)?);
         }
     }
 
-    for (k, (op, &d)) in tape.ops.iter().zip(tape.dests).enumerate() {
+    for k in range {
+        let (op, d) = (&tape.ops[k], tape.dests[k]);
         macro_rules! r {
             ($s:expr) => {
-                inputs.read(&mut b, &temps, $s)
+                inputs.read(&mut b, &mut temps, $s)
             };
         }
         let v = match *op {
@@ -323,7 +376,8 @@ pub(crate) fn body(
             }
         };
         temps[d as usize] = Some(v);
-        if is_result[d as usize] && last_writer[d as usize] == k {
+        let kept = is_result[d as usize] && last_writer[d as usize] == k;
+        if kept || last_read[k] >= end {
             b.ins().store(regs_flags, v, regs, offset(d as usize)?);
         }
     }
@@ -335,6 +389,7 @@ pub(crate) fn body(
 /// Reads slot values inside the body being built.
 struct Inputs<'k> {
     kinds: &'k [Kind],
+    regs: Value,
     y: Value,
     yp: Value,
     p: Value,
@@ -348,21 +403,27 @@ impl Inputs<'_> {
     fn read(
         &self,
         b: &mut FunctionBuilder<'_>,
-        temps: &[Option<Value>],
+        temps: &mut [Option<Value>],
         s: Slot,
     ) -> Result<Value, NativeError> {
-        let (base, i) = match self.kinds[s as usize] {
-            Kind::Const(c) => return Ok(b.ins().f64const(c)),
-            Kind::Input(Source::Time) => return Ok(self.t),
-            Kind::Input(Source::Y(i)) => (self.y, i),
-            Kind::Input(Source::Yp(i)) => (self.yp, i),
-            Kind::Input(Source::P(i)) => (self.p, i),
-            Kind::Temp => {
-                return temps[s as usize].ok_or_else(|| {
-                    NativeError::Invalid(format!("slot {s} read before written"))
-                })
-            }
+        if let Some(v) = temps[s as usize] {
+            return Ok(v);
+        }
+        let v = match self.kinds[s as usize] {
+            Kind::Const(c) => b.ins().f64const(c),
+            Kind::Input(Source::Time) => self.t,
+            Kind::Input(Source::Y(i)) => self.load(b, self.y, i)?,
+            Kind::Input(Source::Yp(i)) => self.load(b, self.yp, i)?,
+            Kind::Input(Source::P(i)) => self.load(b, self.p, i)?,
+            // Not written by this chunk, so by an earlier one, which stored it.
+            Kind::Temp => return self.load(b, self.regs, s),
         };
+        // A constant or input is materialized once per chunk.
+        temps[s as usize] = Some(v);
+        Ok(v)
+    }
+
+    fn load(&self, b: &mut FunctionBuilder<'_>, base: Value, i: u32) -> Result<Value, NativeError> {
         Ok(b.ins()
             .load(types::F64, self.flags, base, offset(i as usize)?))
     }

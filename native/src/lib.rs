@@ -146,10 +146,17 @@ struct Needs {
 /// The generated function: `(regs, y, yp, p, t, modes)`.
 type Entry = unsafe extern "C" fn(*mut f64, *const f64, *const f64, *const f64, f64, *const u8);
 
+/// One tape's code: chunks run in order (see [`CHUNK`]).
 struct Function {
-    entry: Entry,
+    entries: Vec<Entry>,
     needs: Needs,
 }
+
+/// Instructions per generated function. Cranelift's register allocator costs more than linear
+/// time in the size of a function; on the golfer's tapes, 100-instruction chunks compiled 2x
+/// faster than 1,000-instruction ones and ran as fast (values crossing a chunk boundary go
+/// through the register file, which is what a spill would do anyway).
+const CHUNK: usize = 100;
 
 /// Machine code for a set of tapes, compiled together into one block of executable memory.
 ///
@@ -198,7 +205,10 @@ fn host_isa() -> Result<OwnedTargetIsa, NativeError> {
     // Required by cranelift-jit (absolute relocations, long-range calls).
     set(&mut flags, "use_colocated_libcalls", "false")?;
     set(&mut flags, "is_pic", "false")?;
-    set(&mut flags, "opt_level", "speed")?;
+    // The tapes are already optimized (hash-consed, fused, constants folded); on the golfer,
+    // Cranelift's optimizing level made the swing no faster (within the noise) and the compile
+    // 2.6x slower.
+    set(&mut flags, "opt_level", "none")?;
     // The verifier checks Cranelift's own invariants and costs compile time on every model;
     // the tests cover the generated code against the interpreter instead.
     set(&mut flags, "enable_verifier", "false")?;
@@ -227,29 +237,41 @@ impl Library {
         let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
         for tape in tapes {
             let needs = emit::needs(tape)?;
-            ctx.func.signature = emit::signature(&module);
-            emit::body(&module, tape, &mut ctx.func, &mut fctx)?;
-            let id = module
-                .declare_anonymous_function(&ctx.func.signature)
-                .map_err(|e| NativeError::Cranelift(e.to_string()))?;
-            module
-                .define_function(id, &mut ctx)
-                .map_err(|e| NativeError::Cranelift(format!("{e:?}")))?;
-            module.clear_context(&mut ctx);
-            ids.push((id, needs));
+            let plan = emit::Plan::new(tape)?;
+            let n = tape.ops.len();
+            let mut chunks = Vec::new();
+            for start in (0..n.max(1)).step_by(CHUNK) {
+                ctx.func.signature = emit::signature(&module);
+                let range = start..(start + CHUNK).min(n);
+                emit::body(&module, tape, &plan, range, &mut ctx.func, &mut fctx)?;
+                let id = module
+                    .declare_anonymous_function(&ctx.func.signature)
+                    .map_err(|e| NativeError::Cranelift(e.to_string()))?;
+                module
+                    .define_function(id, &mut ctx)
+                    .map_err(|e| NativeError::Cranelift(format!("{e:?}")))?;
+                module.clear_context(&mut ctx);
+                chunks.push(id);
+            }
+            ids.push((chunks, needs));
         }
         module
             .finalize_definitions()
             .map_err(|e| NativeError::Cranelift(e.to_string()))?;
         let functions = ids
             .into_iter()
-            .map(|(id, needs)| {
-                let ptr = module.get_finalized_function(id);
-                // SAFETY: `ptr` is the finalized code of a function whose Cranelift signature
-                // (`emit::signature`) is `Entry`'s in the host's default calling convention,
-                // which is the C convention `extern "C"` means on this target.
-                let entry = unsafe { std::mem::transmute::<*const u8, Entry>(ptr) };
-                Function { entry, needs }
+            .map(|(chunks, needs)| {
+                let entries = chunks
+                    .into_iter()
+                    .map(|id| {
+                        let ptr = module.get_finalized_function(id);
+                        // SAFETY: `ptr` is the finalized code of a function whose Cranelift
+                        // signature (`emit::signature`) is `Entry`'s in the host's default
+                        // calling convention, the C convention `extern "C"` means here.
+                        unsafe { std::mem::transmute::<*const u8, Entry>(ptr) }
+                    })
+                    .collect();
+                Function { entries, needs }
             })
             .collect();
         Ok(Self {
@@ -299,15 +321,17 @@ impl Library {
         // these bounds from the same description `emit::body` generated the code from), all
         // checked just above; it keeps no pointer after returning. The memory it lives in is
         // owned by `self`, so it is still mapped.
-        unsafe {
-            (f.entry)(
-                regs.as_mut_ptr(),
-                y.as_ptr(),
-                yp.as_ptr(),
-                p.as_ptr(),
-                t,
-                modes.as_ptr().cast::<u8>(),
-            )
+        for entry in &f.entries {
+            unsafe {
+                entry(
+                    regs.as_mut_ptr(),
+                    y.as_ptr(),
+                    yp.as_ptr(),
+                    p.as_ptr(),
+                    t,
+                    modes.as_ptr().cast::<u8>(),
+                )
+            }
         }
     }
 }

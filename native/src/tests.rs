@@ -57,7 +57,16 @@ fn reference(y0: f64, yp1: f64, p0: f64, t: f64, mode: bool) -> [f64; 8] {
     };
     let s11 = if mode { s10 } else { 0.1 };
     let d = y0 * (yp1 - p0);
-    [s11, d, d.sqrt(), -0.1, yp1 * yp1 * yp1, y0 / yp1 - p0, 0.1, yp1]
+    [
+        s11,
+        d,
+        d.sqrt(),
+        -0.1,
+        yp1 * yp1 * yp1,
+        y0 / yp1 - p0,
+        0.1,
+        yp1,
+    ]
 }
 
 /// The bits of `x`, with every NaN made the same: IEEE-754 leaves the sign and payload of a NaN
@@ -74,7 +83,16 @@ fn same_bits(x: f64) -> u64 {
 #[test]
 fn matches_rust_bit_for_bit() {
     let lib = library();
-    let values = [0.3, -1.7, 1e-300, f64::NAN, -0.0, 0.1 + 0.2, 7.0, f64::INFINITY];
+    let values = [
+        0.3,
+        -1.7,
+        1e-300,
+        f64::NAN,
+        -0.0,
+        0.1 + 0.2,
+        7.0,
+        f64::INFINITY,
+    ];
     let mut regs = vec![f64::NAN; 16];
     for &a in &values {
         for &b in &values {
@@ -115,4 +133,3 @@ fn reading_an_unwritten_temporary_is_an_error() {
         Err(NativeError::Invalid(_))
     ));
 }
-

@@ -31,8 +31,36 @@ const EXIT_USAGE: u8 = 2;
 #[derive(Debug, Parser)]
 #[command(name = "fairway", version, about)]
 pub struct Cli {
+    /// Which code evaluates the compiled model: machine code made with Cranelift (compiled in
+    /// the background; the interpreter runs until it is ready, with the same results) or the
+    /// tape interpreter only.
+    #[arg(long, global = true, value_enum, default_value_t = BackendArg::Native)]
+    backend: BackendArg,
     #[command(subcommand)]
     command: Command,
+}
+
+/// `--backend`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum BackendArg {
+    Native,
+    Interpreter,
+}
+
+/// Makes `--backend` the default of every model the command compiles, with a note on stderr when
+/// native code cannot be made on this host.
+fn select_backend(arg: BackendArg) {
+    let backend = match arg {
+        BackendArg::Native => match fairway::eval::native_supported() {
+            Ok(()) => fairway::eval::Backend::Native,
+            Err(why) => {
+                eprintln!("note: {why}; using the interpreter");
+                fairway::eval::Backend::Interpreter
+            }
+        },
+        BackendArg::Interpreter => fairway::eval::Backend::Interpreter,
+    };
+    fairway::eval::set_default_backend(backend);
 }
 
 #[derive(Debug, Subcommand)]
@@ -153,6 +181,7 @@ fn redeclarations(args: &[String]) -> Result<Vec<fairway::flatten::Redeclare>, F
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    select_backend(cli.backend);
     if let Err(e) = interrupt::install() {
         eprintln!("warning: {e:#}");
     }

@@ -10,6 +10,7 @@
 
 use std::marker::PhantomData;
 
+use super::native::Backend;
 use super::spec::{Point, TapeStats};
 use super::system::{System, Workspace};
 use crate::expr::{CmpOp, ExprId};
@@ -42,6 +43,33 @@ impl<K> Compiled<K> {
             sys,
             form: PhantomData,
         }
+    }
+
+    /// The same system evaluated by `backend` (the tapes are shared; the native one is compiled
+    /// to machine code anew). Workspaces of `self` serve the copy too.
+    pub fn with_backend(&self, backend: Backend) -> Self {
+        Self::new(self.sys.clone().with_backend(backend))
+    }
+
+    /// The backend asked for. The native one compiles in the background: until its machine
+    /// code is ready, and if it cannot be made, the interpreter runs (with the same results);
+    /// [`wait_for_native`](Self::wait_for_native) says which one runs.
+    pub fn backend(&self) -> Backend {
+        self.sys.backend()
+    }
+
+    /// Waits until the native backend's machine code is ready and returns the backend that
+    /// evaluates from now on: `Native`, or `Interpreter` if it was not asked for or could not be
+    /// made (then [`native_fallback`](Self::native_fallback) says why). Benchmarks call it so
+    /// that they time the machine code only.
+    pub fn wait_for_native(&self) -> Backend {
+        self.sys.wait_for_native()
+    }
+
+    /// Why the native backend was asked for but the interpreter runs instead (an unsupported
+    /// host, say), once its compilation has finished; `None` otherwise.
+    pub fn native_fallback(&self) -> Option<&str> {
+        self.sys.fallback()
     }
 
     /// Number of unknowns (length of `y`, and of `yp` for the implicit form).

@@ -3,6 +3,7 @@
 use crate::expr::{ExprArena, ExprId};
 
 use super::compiled::{Compiled, Implicit};
+use super::native::{default_backend, Backend};
 use super::spec::{DaeSpec, EvalError, Location, Point};
 use super::system::{Sources, System, Workspace};
 use super::validate::{check, Layout};
@@ -33,6 +34,20 @@ impl CompiledDae {
         spec: &DaeSpec,
         events: &[ExprId],
     ) -> Result<Self, EvalError> {
+        Self::compile_with_backend(arena, spec, events, default_backend())
+    }
+
+    /// [`compile_with_events`](Self::compile_with_events), evaluated by `backend` rather than
+    /// the process default.
+    ///
+    /// # Errors
+    /// As [`compile`](Self::compile).
+    pub fn compile_with_backend(
+        arena: &mut ExprArena,
+        spec: &DaeSpec,
+        events: &[ExprId],
+        backend: Backend,
+    ) -> Result<Self, EvalError> {
         if spec.residuals.len() != spec.n_y {
             return Err(EvalError::NotSquare {
                 equations: spec.residuals.len(),
@@ -54,7 +69,7 @@ impl CompiledDae {
             outputs: &spec.outputs,
             events,
         };
-        let sys = System::build(arena, spec.n_y, spec.n_p, src, true)?;
+        let sys = System::build(arena, spec.n_y, spec.n_p, src, true, backend)?;
         Ok(Self::new(sys))
     }
 

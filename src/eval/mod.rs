@@ -8,6 +8,11 @@
 //! lives in a [`Workspace`] made once per thread. Parameters are runtime inputs, never baked in,
 //! so one compiled system serves every parameter vector an optimizer tries.
 //!
+//! Two backends evaluate the tapes ([`Backend`]): the interpreter (module `tape`, the
+//! reference) and machine code made from the same tapes with Cranelift on a background thread
+//! when the system is compiled (module `native`, through the `fairway_native` crate, the
+//! default: the interpreter runs until the machine code is ready); both give the same bits.
+//!
 //! Stages: [`spec`] (inputs and errors) → `events` (numbering event conditions) → `compile`
 //! (arena → tape) → `tape` (interpreter) → `jacobian` (pattern and partials) → `system`
 //! (tapes + workspace) → [`Compiled`] (what both forms share) → [`CompiledDae`] / [`CompiledOde`]
@@ -18,6 +23,7 @@ mod compiled;
 mod dae;
 mod events;
 mod jacobian;
+mod native;
 mod ode;
 mod params;
 pub mod spec;
@@ -30,6 +36,7 @@ mod tests;
 
 pub use compiled::{Compiled, Explicit, Implicit};
 pub use dae::CompiledDae;
+pub use native::{default_backend, native_supported, set_default_backend, Backend};
 pub use ode::CompiledOde;
 pub use params::ParamPrograms;
 pub use spec::{DaeSpec, EvalError, Location, OdeSpec, Point, TapeSize, TapeStats};

@@ -3,6 +3,7 @@
 use crate::expr::{ExprArena, ExprId, Symbol};
 
 use super::compiled::{Compiled, Explicit};
+use super::native::{default_backend, Backend};
 use super::spec::{EvalError, Location, OdeSpec, Point};
 use super::system::{Sources, System, Workspace};
 use super::validate::{check, Layout};
@@ -33,6 +34,20 @@ impl CompiledOde {
         arena: &mut ExprArena,
         spec: &OdeSpec,
         events: &[ExprId],
+    ) -> Result<Self, EvalError> {
+        Self::compile_with_backend(arena, spec, events, default_backend())
+    }
+
+    /// [`compile_with_events`](Self::compile_with_events), evaluated by `backend` rather than
+    /// the process default.
+    ///
+    /// # Errors
+    /// As [`compile`](Self::compile).
+    pub fn compile_with_backend(
+        arena: &mut ExprArena,
+        spec: &OdeSpec,
+        events: &[ExprId],
+        backend: Backend,
     ) -> Result<Self, EvalError> {
         if spec.rhs.len() != spec.n_y {
             return Err(EvalError::NotSquare {
@@ -67,7 +82,7 @@ impl CompiledOde {
             outputs: &outputs,
             events: &events,
         };
-        let sys = System::build(arena, spec.n_y, spec.n_p, src, false)?;
+        let sys = System::build(arena, spec.n_y, spec.n_p, src, false, backend)?;
         Ok(Self::new(sys))
     }
 

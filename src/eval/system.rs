@@ -6,12 +6,14 @@
 //! functions `lhs - rhs` of the continuous conditions → compile the tapes.
 
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 use crate::expr::{CmpOp, ExprArena, ExprId};
 
 use super::compile::{compile, Ifs};
 use super::events::{reachable, Condition, Conditions, IfSemantics};
 use super::jacobian::JacobianPlan;
+use super::native::{Backend, NativeCode};
 use super::spec::{EvalError, Point, TapeStats};
 use super::tape::{Instr, Slot, Tape};
 
@@ -94,6 +96,20 @@ pub(crate) struct System {
     events: Tape,
     /// The conditions each event value reads, in increasing order.
     event_modes: Vec<Vec<u32>>,
+    /// Machine code of the six tapes (function `i` is tape [`TapeId`] `i`), made in the
+    /// background; `None` to run the interpreter only.
+    native: Option<Arc<NativeCode>>,
+}
+
+/// The tapes, numbered as the native library's functions.
+#[derive(Clone, Copy)]
+enum TapeId {
+    Main = 0,
+    Jac = 1,
+    Roots = 2,
+    Outputs = 3,
+    Conds = 4,
+    Events = 5,
 }
 
 impl System {
@@ -105,6 +121,7 @@ impl System {
         n_p: usize,
         src: Sources<'_>,
         with_der: bool,
+        backend: Backend,
     ) -> Result<Self, EvalError> {
         let Sources {
             main,
@@ -161,7 +178,7 @@ impl System {
             .map(|&(r, c)| u32::try_from(c as usize * n_y + r as usize))
             .collect::<Result<Vec<u32>, _>>()
             .map_err(|_| EvalError::TooLarge { slots: n_y * n_y })?;
-        Ok(Self {
+        let sys = Self {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             n_y,
             n_p,
@@ -184,7 +201,55 @@ impl System {
                 .iter()
                 .map(|&e| modes_read(arena, e, &conditions))
                 .collect(),
-        })
+            native: None,
+        };
+        Ok(sys.with_backend(backend))
+    }
+
+    /// This system evaluated by `backend`. The native one starts compiling the tapes to machine
+    /// code on a background thread and uses it from the first evaluation after it is ready
+    /// (before, and if it fails, the interpreter runs: same bits, so a run does not depend on
+    /// when the switch happens, and compiling a model costs no more time than before).
+    pub fn with_backend(mut self, backend: Backend) -> Self {
+        self.native = match backend {
+            Backend::Native => Some(NativeCode::start(self.tapes())),
+            Backend::Interpreter => None,
+        };
+        self
+    }
+
+    fn tapes(&self) -> [&Tape; 6] {
+        [
+            &self.main,
+            &self.jac,
+            &self.roots,
+            &self.outputs,
+            &self.conds,
+            &self.events,
+        ]
+    }
+
+    /// The backend asked for.
+    pub fn backend(&self) -> Backend {
+        match self.native {
+            Some(_) => Backend::Native,
+            None => Backend::Interpreter,
+        }
+    }
+
+    /// Waits until the machine code is ready (compiling it on this thread if the background
+    /// one has not started) and returns the backend that runs from now on.
+    pub fn wait_for_native(&self) -> Backend {
+        match &self.native {
+            Some(code) if code.finish(&self.tapes()).is_ok() => Backend::Native,
+            _ => Backend::Interpreter,
+        }
+    }
+
+    /// Why the native backend was asked for but the interpreter runs instead (known once the
+    /// compilation has finished).
+    pub fn fallback(&self) -> Option<&str> {
+        self.native.as_ref()?.failure()
     }
 
     pub fn event_modes(&self, i: usize) -> &[u32] {
@@ -213,7 +278,7 @@ impl System {
 
     pub fn event_values(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
         self.check(ws);
-        Self::eval(&self.events, &mut ws.events, at, out);
+        self.eval(TapeId::Events, &mut ws.events, at, out);
     }
 
     /// Masks (or unmasks) the crossing root of continuous condition `c`.
@@ -258,21 +323,47 @@ impl System {
         );
     }
 
-    /// Runs `tape` on `regs` at `at` and stores its results in `out`.
-    fn eval(tape: &Tape, regs: &mut [f64], at: &Point, out: &mut [f64]) {
-        tape.load(regs, at);
-        tape.run(regs, at.modes);
-        tape.store(regs, out);
+    /// Runs tape `id` on `regs` at `at`, leaving its results in their slots: the machine code
+    /// if there is some, else the interpreter.
+    fn exec(&self, id: TapeId, regs: &mut [f64], at: &Point) {
+        let tape = self.tape(id);
+        match self.native.as_ref().and_then(|code| code.ready()) {
+            Some(lib) => {
+                tape.check_modes(at.modes);
+                lib.run(id as usize, regs, at.y, at.yp, at.p, at.t, at.modes);
+            }
+            None => {
+                tape.load(regs, at);
+                tape.run(regs, at.modes);
+            }
+        }
+    }
+
+    fn tape(&self, id: TapeId) -> &Tape {
+        match id {
+            TapeId::Main => &self.main,
+            TapeId::Jac => &self.jac,
+            TapeId::Roots => &self.roots,
+            TapeId::Outputs => &self.outputs,
+            TapeId::Conds => &self.conds,
+            TapeId::Events => &self.events,
+        }
+    }
+
+    /// Runs tape `id` on `regs` at `at` and stores its results in `out`.
+    fn eval(&self, id: TapeId, regs: &mut [f64], at: &Point, out: &mut [f64]) {
+        self.exec(id, regs, at);
+        self.tape(id).store(regs, out);
     }
 
     pub fn main(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
         self.check(ws);
-        Self::eval(&self.main, &mut ws.main, at, out);
+        self.eval(TapeId::Main, &mut ws.main, at, out);
     }
 
     pub fn roots(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
         self.check(ws);
-        Self::eval(&self.roots, &mut ws.roots, at, out);
+        self.eval(TapeId::Roots, &mut ws.roots, at, out);
         let crossings = &mut out[self.n_user_roots..];
         for (g, &m) in crossings.iter_mut().zip(&ws.masked) {
             if m {
@@ -283,15 +374,14 @@ impl System {
 
     pub fn outputs(&self, ws: &mut Workspace, at: &Point, out: &mut [f64]) {
         self.check(ws);
-        Self::eval(&self.outputs, &mut ws.outputs, at, out);
+        self.eval(TapeId::Outputs, &mut ws.outputs, at, out);
     }
 
     pub fn conditions(&self, ws: &mut Workspace, at: &Point, out: &mut [bool]) {
         self.check(ws);
         assert_eq!(out.len(), self.cond_ops.len(), "conditions buffer length");
         let regs = &mut ws.conds;
-        self.conds.load(regs, at);
-        self.conds.run(regs, at.modes);
+        self.exec(TapeId::Conds, regs, at);
         let sides = &self.conds.results;
         for (k, (o, op)) in out.iter_mut().zip(&self.cond_ops).enumerate() {
             let (l, r) = (regs[sides[2 * k] as usize], regs[sides[2 * k + 1] as usize]);
@@ -339,8 +429,7 @@ impl System {
     fn run_jacobian<'w>(&self, ws: &'w mut Workspace, at: &Point) -> &'w [f64] {
         self.check(ws);
         let regs = &mut ws.jac;
-        self.jac.load(regs, at);
-        self.jac.run(regs, at.modes);
+        self.exec(TapeId::Jac, regs, at);
         regs
     }
 

@@ -239,18 +239,25 @@ impl Tape {
         }
     }
 
-    /// Body: executes every instruction.
-    ///
-    /// # Panics
-    /// If `modes` is shorter than the number of event conditions the tape reads.
+    /// Panics unless `modes` covers every event condition the tape reads (a programming error,
+    /// reported the same way by both backends).
     #[inline]
-    pub fn run(&self, regs: &mut [f64], modes: &[bool]) {
+    pub fn check_modes(&self, modes: &[bool]) {
         assert!(
             modes.len() >= self.n_modes_read,
             "Point::modes has {} entries but the system has {} event conditions",
             modes.len(),
             self.n_modes_read
         );
+    }
+
+    /// Body: executes every instruction.
+    ///
+    /// # Panics
+    /// If `modes` is shorter than the number of event conditions the tape reads.
+    #[inline]
+    pub fn run(&self, regs: &mut [f64], modes: &[bool]) {
+        self.check_modes(modes);
         debug_assert_eq!(self.dests.len(), self.instrs.len(), "tape not compacted");
         for (ins, &dest) in self.instrs.iter().zip(&self.dests) {
             let r = |s: Slot| regs[s as usize];
