@@ -7,6 +7,13 @@
 //! Before timing, one drive of each prints the share of each phase (docs/performance.md
 //! records them). The models are compiled outside the timing loop.
 //!
+//! The drives run on both backends in the same run (native machine code and the tape
+//! interpreter, the process default set before compiling each driver and before its first,
+//! untimed drive, which compiles the impact model). The golfer's machine code is waited for
+//! before timing; the flight and impact models' (compiled in the background too) is ready
+//! before the timing starts (the flight model's is small; the impact model's is made during the
+//! untimed drive and criterion's warm-up).
+//!
 //! Group `impact`: one volumetric strike from each club's Table-1 swing at its lowest point,
 //! through
 //! `ImpactModel::strike` after the swing has been simulated once outside the loop.
@@ -15,6 +22,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use fairway::eval::{set_default_backend, Backend};
 use fairway::golf::drive::volumetric::GAP_M;
 use fairway::golf::drive::{
     state, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_RADIUS_M, SWING_DT, SWING_T_END,
@@ -22,29 +30,63 @@ use fairway::golf::drive::{
 use fairway::golf::swing::{table1, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
 
-fn driver(club: &str) -> Driver {
+const BACKENDS: [(&str, Backend); 2] = [
+    ("native", Backend::Native),
+    ("interpreter", Backend::Interpreter),
+];
+
+fn driver(club: &str, backend: Backend) -> Driver {
+    set_default_backend(backend);
     let club = Path::new(club);
-    Driver::new(
+    let d = Driver::new(
         SwingModel::new(None, Some(club)).expect("the golfer compiles"),
         FlightModel::new(AeroModel::Calibrated).expect("the flight model compiles"),
     )
-    .with_volumetric_club(Some(club))
+    .with_volumetric_club(Some(club));
+    let golfer = d.swing_model().compiled();
+    assert_eq!(golfer.dae().wait_for_native(), backend);
+    if let Some(ode) = golfer.ode() {
+        assert_eq!(ode.wait_for_native(), backend);
+    }
+    set_default_backend(Backend::Native);
+    d
 }
 
 fn drive(c: &mut Criterion) {
     let file = table1().expect("the built-in swing file reads");
-    let rigid = driver(CLUB_RIGID);
-    let flexible = driver(CLUB_FLEXIBLE);
-    let cases = [
-        ("rigid_volumetric", &rigid, ImpactKind::Volumetric),
-        ("rigid_momentum", &rigid, ImpactKind::Momentum),
-        ("flexible_volumetric", &flexible, ImpactKind::Volumetric),
-    ];
+    let mut cases = Vec::new();
+    for (backend_name, backend) in BACKENDS {
+        let rigid = std::rc::Rc::new(driver(CLUB_RIGID, backend));
+        let flexible = std::rc::Rc::new(driver(CLUB_FLEXIBLE, backend));
+        cases.extend([
+            (
+                format!("rigid_volumetric/{backend_name}"),
+                rigid.clone(),
+                ImpactKind::Volumetric,
+                backend,
+            ),
+            (
+                format!("rigid_momentum/{backend_name}"),
+                rigid,
+                ImpactKind::Momentum,
+                backend,
+            ),
+            (
+                format!("flexible_volumetric/{backend_name}"),
+                flexible,
+                ImpactKind::Volumetric,
+                backend,
+            ),
+        ]);
+    }
     let opts = |impact| DriveOptions {
         impact,
         ..DriveOptions::default()
     };
-    for (name, d, impact) in cases {
+    for (name, d, impact, backend) in &cases {
+        let (d, impact) = (&**d, *impact);
+        // The impact model is compiled on the first strike, with the default backend.
+        set_default_backend(*backend);
         let r = d
             .drive(&file, &d.swing_model().params(), &opts(impact))
             .expect("the drive runs");
@@ -64,8 +106,9 @@ fn drive(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("drive");
     g.sample_size(10);
-    for (name, d, impact) in cases {
-        let o = opts(impact);
+    set_default_backend(Backend::Native);
+    for (name, d, impact, _) in &cases {
+        let (d, o) = (&**d, opts(*impact));
         g.bench_function(format!("table1_{name}"), |b| {
             b.iter(|| {
                 black_box(
@@ -83,7 +126,7 @@ fn impact(c: &mut Criterion) {
     let mut g = c.benchmark_group("impact");
     g.sample_size(10);
     for (name, club) in [("rigid", CLUB_RIGID), ("flexible", CLUB_FLEXIBLE)] {
-        let d = driver(club);
+        let d = driver(club, Backend::Native);
         let model = d.swing_model();
         let extra = model.params();
         let swing = model

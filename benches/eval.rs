@@ -1,4 +1,5 @@
-//! Compiled evaluator vs the same equations hand-written in Rust.
+//! Compiled evaluator, both backends (native machine code and the tape interpreter), vs the same
+//! equations hand-written in Rust.
 //!
 //! System: a chain of N = 20 masses between two fixed walls, joined by linear springs, with cubic
 //! damping and a pendulum-like restoring term. Unknowns `y = [x_0..x_N, v_0..v_N]`, parameters
@@ -13,7 +14,7 @@
 //! takes, which is also what `jacobian_dense` produces.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use fairway::eval::{CompiledDae, DaeSpec, Point};
+use fairway::eval::{Backend, CompiledDae, DaeSpec, Point};
 use fairway::expr::{ExprArena, ExprId, UnaryOp};
 
 const N: usize = 20;
@@ -100,7 +101,15 @@ fn jacobian_hand(y: &[f64], p: &[f64], cj: f64, out: &mut [f64]) {
 
 fn bench(cr: &mut Criterion) {
     let (mut arena, spec) = build();
-    let dae = CompiledDae::compile(&mut arena, &spec).expect("benchmark system compiles");
+    let compiled = CompiledDae::compile(&mut arena, &spec).expect("benchmark system compiles");
+    let native = compiled.with_backend(Backend::Native);
+    assert_eq!(
+        native.wait_for_native(),
+        Backend::Native,
+        "native code is made"
+    );
+    let interpreter = compiled.with_backend(Backend::Interpreter);
+    let dae = &native;
     let mut ws = dae.workspace();
     let n = 2 * N;
     let y: Vec<f64> = (0..n).map(|i| 0.3 * ((i as f64) * 0.7).sin()).collect();
@@ -136,26 +145,33 @@ fn bench(cr: &mut Criterion) {
     }
     eprintln!("{:?}", dae.stats());
 
+    let backends = [("native", &native), ("interpreter", &interpreter)];
     let mut g = cr.benchmark_group("residual");
-    g.bench_function("compiled", |b| {
-        b.iter(|| dae.residual(&mut ws, black_box(&at), &mut r1))
-    });
+    for (name, dae) in backends {
+        g.bench_function(name, |b| {
+            b.iter(|| dae.residual(&mut ws, black_box(&at), &mut r1))
+        });
+    }
     g.bench_function("handwritten", |b| {
         b.iter(|| residual_hand(black_box(&y), black_box(&yp), black_box(&p), &mut r2))
     });
     g.finish();
 
     let mut g = cr.benchmark_group("jacobian");
-    g.bench_function("compiled", |b| {
-        b.iter(|| dae.jacobian_dense(&mut ws, black_box(&at), black_box(cj), &mut j1))
-    });
+    for (name, dae) in backends {
+        g.bench_function(name, |b| {
+            b.iter(|| dae.jacobian_dense(&mut ws, black_box(&at), black_box(cj), &mut j1))
+        });
+    }
     g.bench_function("handwritten", |b| {
         b.iter(|| jacobian_hand(black_box(&y), black_box(&p), black_box(cj), &mut j2))
     });
     let mut values = vec![0.0; dae.jacobian_pattern().len()];
-    g.bench_function("compiled_sparse_values", |b| {
-        b.iter(|| dae.jacobian(&mut ws, black_box(&at), black_box(cj), &mut values))
-    });
+    for (name, dae) in backends {
+        g.bench_function(format!("{name}_sparse_values"), |b| {
+            b.iter(|| dae.jacobian(&mut ws, black_box(&at), black_box(cj), &mut values))
+        });
+    }
     g.finish();
 }
 

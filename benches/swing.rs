@@ -10,56 +10,105 @@
 //!
 //! No hand-written baseline: the golfer's equations exist only as components (by design), so the
 //! comparison with hand-written Rust is made on the residual level (benches/eval.rs,
-//! benches/multibody_chain.rs).
+//! benches/multibody_chain.rs). Every swing runs on both backends (native machine code, waited
+//! for before timing, and the tape interpreter) in the same run.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use fairway::eval::{set_default_backend, Backend};
 use fairway::golf::swing::{table1, SwingModel};
 
-fn swing(c: &mut Criterion) {
-    let rigid = SwingModel::builtin().expect("the built-in golfer compiles");
-    let flexible = SwingModel::builtin_flexible().expect("the golfer with the flexible club");
-    let file = table1().expect("the built-in swing file reads");
-    for (name, model) in [("rigid", &rigid), ("flexible", &flexible)] {
-        let s = model
-            .simulate(&file, 1.1, 1e-3, &model.params())
-            .expect("the swing runs");
-        let stats = &s.result.stats;
-        eprintln!(
-            "swing/{name}: {} states, {} steps, {} Jacobian evaluations, {} residual evaluations, \
-             peak clubhead speed {:.2} m/s",
-            model.compiled().n_states(),
-            stats.steps,
-            stats.jacobian_evals,
-            stats.residual_evals,
-            s.metrics.peak_speed_mps
-        );
+const BACKENDS: [(&str, Backend); 2] = [
+    ("native", Backend::Native),
+    ("interpreter", Backend::Interpreter),
+];
+
+/// The golfer (rigid or flexible club) compiled for `backend`, its machine code ready.
+fn golfer(flexible: bool, backend: Backend) -> SwingModel {
+    set_default_backend(backend);
+    let m = if flexible {
+        SwingModel::builtin_flexible()
+    } else {
+        SwingModel::builtin()
     }
+    .expect("the golfer compiles");
+    wait(&m, backend);
+    m
+}
+
+fn wait(m: &SwingModel, backend: Backend) {
+    let c = m.compiled();
+    assert_eq!(c.dae().wait_for_native(), backend);
+    if let Some(ode) = c.ode() {
+        assert_eq!(ode.wait_for_native(), backend);
+    }
+}
+
+fn swing(c: &mut Criterion) {
+    let file = table1().expect("the built-in swing file reads");
     let mut g = c.benchmark_group("swing");
     g.sample_size(10);
-    g.bench_function("table1_simulate", |b| {
-        b.iter(|| {
-            black_box(
-                rigid
-                    .simulate(&file, 1.1, 1e-3, &rigid.params())
-                    .expect("the swing runs"),
-            )
-        })
-    });
-    g.bench_function("table1_simulate_flexible", |b| {
-        b.iter(|| {
-            black_box(
-                flexible
-                    .simulate(&file, 1.1, 1e-3, &flexible.params())
-                    .expect("the flexible swing runs"),
-            )
-        })
-    });
+    for (flexible, case) in [
+        (false, "table1_simulate"),
+        (true, "table1_simulate_flexible"),
+    ] {
+        for (name, backend) in BACKENDS {
+            let model = golfer(flexible, backend);
+            let s = model
+                .simulate(&file, 1.1, 1e-3, &model.params())
+                .expect("the swing runs");
+            let stats = &s.result.stats;
+            eprintln!(
+                "swing/{case}/{name}: {} states, {} steps, {} Jacobian evaluations, {} residual \
+                 evaluations, peak clubhead speed {:.2} m/s",
+                model.compiled().n_states(),
+                stats.steps,
+                stats.jacobian_evals,
+                stats.residual_evals,
+                s.metrics.peak_speed_mps
+            );
+            g.bench_function(format!("{case}/{name}"), |b| {
+                b.iter(|| {
+                    black_box(
+                        model
+                            .simulate(&file, 1.1, 1e-3, &model.params())
+                            .expect("the swing runs"),
+                    )
+                })
+            });
+        }
+    }
+    // File to first step (the native backend's machine code is made in the background, so this
+    // is the same for both), and file to machine code ready.
+    set_default_backend(Backend::Interpreter);
     g.bench_function("compile", |b| {
         b.iter(|| black_box(SwingModel::builtin().expect("compiles")))
     });
+    // With the native backend, file to first step: the compile is timed, and the machine code
+    // is waited for outside the timing so each iteration starts on an idle machine.
+    g.bench_function("compile_native_first_step", |b| {
+        b.iter_custom(|iters| {
+            set_default_backend(Backend::Native);
+            let mut total = std::time::Duration::ZERO;
+            for _ in 0..iters {
+                let start = std::time::Instant::now();
+                let m = SwingModel::builtin().expect("compiles");
+                total += start.elapsed();
+                wait(&m, Backend::Native);
+            }
+            set_default_backend(Backend::Interpreter);
+            total
+        })
+    });
+    g.bench_function("compile_native_ready", |b| {
+        b.iter(|| black_box(golfer(false, Backend::Native)))
+    });
+    g.bench_function("compile_native_ready_flexible", |b| {
+        b.iter(|| black_box(golfer(true, Backend::Native)))
+    });
     g.finish();
+    set_default_backend(Backend::Native);
 }
 
 criterion_group!(benches, swing);

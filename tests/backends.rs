@@ -50,16 +50,10 @@ fn pair<K>(c: &Compiled<K>) -> (Compiled<K>, Compiled<K>) {
     (native, c.with_backend(Backend::Interpreter))
 }
 
-/// Deterministic xorshift64*, so a failure reproduces.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// The `k`-th point of the golden-ratio sequence in `[0, 1)`: spread out, and deterministic, so a
+/// failure reproduces.
+fn unit(k: usize) -> f64 {
+    (k as f64 * 0.618_033_988_749_895).fract()
 }
 
 /// One evaluation point, owned.
@@ -90,15 +84,19 @@ fn points(model: &CompiledModel, n_crossings: usize, n_y: usize) -> Vec<At> {
     let p = model.evaluator_parameters(&model.default_parameters());
     let mut start = model.start_values(&model.default_parameters());
     start.resize(n_y, 0.0);
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut k = 0;
+    let mut next = || {
+        k += 1;
+        unit(k)
+    };
     (0..4)
         .map(|k| {
             let y = start
                 .iter()
-                .map(|&v| v * (1.0 + 0.2 * (rng.unit() - 0.5)) + 0.02 * (rng.unit() - 0.5))
+                .map(|&v| v * (1.0 + 0.2 * (next() - 0.5)) + 0.02 * (next() - 0.5))
                 .collect();
-            let yp = (0..n_y).map(|_| 2.0 * rng.unit() - 1.0).collect();
-            let modes = (0..n_crossings).map(|_| rng.unit() < 0.5).collect();
+            let yp = (0..n_y).map(|_| 2.0 * next() - 1.0).collect();
+            let modes = (0..n_crossings).map(|_| next() < 0.5).collect();
             At {
                 t: 0.37 * k as f64,
                 y,
@@ -141,51 +139,50 @@ fn shared<K>(
     ca
 }
 
-fn compare_dae(what: &str, dae: &CompiledDae, at: &mut At) {
-    let (n, i) = pair(dae);
+/// Compares everything at `at`, then again with the modes the conditions hold there. `main`
+/// evaluates the form's own functions (residual or right-hand side, Jacobian), named.
+fn compare<K>(
+    what: &str,
+    c: &Compiled<K>,
+    at: &mut At,
+    main: impl Fn(&Compiled<K>, &mut Workspace, &Point) -> Vec<(String, Vec<f64>)>,
+) {
+    let (n, i) = pair(c);
     let (mut wn, mut wi) = (n.workspace(), i.workspace());
     for round in 0..2 {
         let held = shared(what, (&n, &i), (&mut wn, &mut wi), &at.point());
         let pt = at.point();
-        let mut a = vec![0.0; n.n_y()];
-        let mut b = a.clone();
-        n.residual(&mut wn, &pt, &mut a);
-        i.residual(&mut wi, &pt, &mut b);
-        same(&format!("{what} residual"), &a, &b);
-        for cj in [0.0, 1.0, 37.5] {
-            let mut a = vec![0.0; n.jacobian_pattern().len()];
-            let mut b = a.clone();
-            n.jacobian(&mut wn, &pt, cj, &mut a);
-            i.jacobian(&mut wi, &pt, cj, &mut b);
-            same(&format!("{what} jacobian (cj = {cj})"), &a, &b);
+        for ((name, a), (_, b)) in main(&n, &mut wn, &pt).iter().zip(main(&i, &mut wi, &pt)) {
+            same(&format!("{what} {name}"), a, &b);
         }
-        // Second round: the modes the conditions hold at this point.
         if round == 0 {
             at.modes = held;
         }
     }
 }
 
-fn compare_ode(what: &str, ode: &CompiledOde, at: &mut At) {
-    let (n, i) = pair(ode);
-    let (mut wn, mut wi) = (n.workspace(), i.workspace());
-    for round in 0..2 {
-        let held = shared(what, (&n, &i), (&mut wn, &mut wi), &at.point());
-        let pt = at.point();
-        let mut a = vec![0.0; n.n_y()];
-        let mut b = a.clone();
-        n.rhs(&mut wn, &pt, &mut a);
-        i.rhs(&mut wi, &pt, &mut b);
-        same(&format!("{what} rhs"), &a, &b);
-        let mut a = vec![0.0; n.jacobian_pattern().len()];
-        let mut b = a.clone();
-        n.jacobian(&mut wn, &pt, &mut a);
-        i.jacobian(&mut wi, &pt, &mut b);
-        same(&format!("{what} jacobian"), &a, &b);
-        if round == 0 {
-            at.modes = held;
+fn compare_dae(what: &str, dae: &CompiledDae, at: &mut At) {
+    compare(what, dae, at, |c, ws, pt| {
+        let mut r = vec![0.0; c.n_y()];
+        c.residual(ws, pt, &mut r);
+        let mut out = vec![("residual".to_string(), r)];
+        for cj in [0.0, 1.0, 37.5] {
+            let mut v = vec![0.0; c.jacobian_pattern().len()];
+            c.jacobian(ws, pt, cj, &mut v);
+            out.push((format!("jacobian (cj = {cj})"), v));
         }
-    }
+        out
+    });
+}
+
+fn compare_ode(what: &str, ode: &CompiledOde, at: &mut At) {
+    compare(what, ode, at, |c, ws, pt| {
+        let mut f = vec![0.0; c.n_y()];
+        c.rhs(ws, pt, &mut f);
+        let mut v = vec![0.0; c.jacobian_pattern().len()];
+        c.jacobian(ws, pt, &mut v);
+        vec![("rhs".to_string(), f), ("jacobian".to_string(), v)]
+    });
 }
 
 fn compare_model(what: &str, model: &CompiledModel) {

@@ -215,3 +215,30 @@ fn the_built_in_model_runs_without_a_file() {
     let vc = json["final"]["capacitor.v"].as_f64().expect("capacitor.v");
     assert!((vc - 10.0).abs() < 0.07, "v_C = {vc}");
 }
+
+#[test]
+fn both_backends_print_the_same_run() {
+    // The bouncing ball has events and restarts, so the whole event loop is compared; with
+    // `--backend native` the machine code takes over whenever it is ready, mid-run or not, and
+    // must change nothing (the backends give the same bits).
+    let ball = repo_path(BALL);
+    let run = |backend: &str| {
+        assert_ok(&fairway(&[
+            "simulate",
+            path_str(&ball),
+            "--backend",
+            backend,
+            "--output",
+            "-",
+        ]))
+    };
+    let native = run("native");
+    assert!(native.lines().count() > 10, "{native}");
+    assert_eq!(native, run("interpreter"));
+    let bad = fairway(&["simulate", path_str(&ball), "--backend", "llvm"]);
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "an unknown backend is a usage error"
+    );
+}

@@ -132,6 +132,21 @@ pub enum NativeError {
     Invalid(String),
 }
 
+/// What a compiled function reads.
+#[derive(Clone, Copy, Debug)]
+pub struct Inputs<'a> {
+    /// The unknowns.
+    pub y: &'a [f64],
+    /// Their derivatives (may be empty if the tape reads none).
+    pub yp: &'a [f64],
+    /// The parameters.
+    pub p: &'a [f64],
+    /// Time.
+    pub t: f64,
+    /// The held modes of the event conditions.
+    pub modes: &'a [bool],
+}
+
 /// The smallest slice lengths a compiled function may be called with, found by reading its
 /// description (so the safety of a call does not depend on the caller's bookkeeping).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -290,22 +305,14 @@ impl Library {
         self.functions.is_empty()
     }
 
-    /// Runs function `i`: reads `y`, `yp`, `p`, `t` and `modes` and writes the result slots of
-    /// `regs` (the other slots are left as they were).
+    /// Runs function `i`: reads `inputs` and writes the result slots of `regs` (the other slots
+    /// are left as they were).
     ///
     /// # Panics
     /// If `i` is out of range, or a slice is shorter than what function `i` reads or writes.
     #[inline]
-    pub fn run(
-        &self,
-        i: usize,
-        regs: &mut [f64],
-        y: &[f64],
-        yp: &[f64],
-        p: &[f64],
-        t: f64,
-        modes: &[bool],
-    ) {
+    pub fn run(&self, i: usize, regs: &mut [f64], inputs: &Inputs<'_>) {
+        let Inputs { y, yp, p, t, modes } = *inputs;
         let f = &self.functions[i];
         let n = f.needs;
         assert!(

@@ -101,7 +101,15 @@ fn matches_rust_bit_for_bit() {
                     let y = [a];
                     let yp = [9.0, b];
                     let p = [c];
-                    lib.run(0, &mut regs, &y, &yp, &p, 0.25, &[true, mode]);
+                    let modes = [true, mode];
+                    let at = Inputs {
+                        y: &y,
+                        yp: &yp,
+                        p: &p,
+                        t: 0.25,
+                        modes: &modes,
+                    };
+                    lib.run(0, &mut regs, &at);
                     let want = reference(a, b, c, 0.25, mode);
                     let got = [11, 5, 12, 13, 14, 15, 0, 2].map(|s| regs[s]);
                     assert_eq!(got.map(same_bits), want.map(same_bits), "{a} {b} {c}");
@@ -116,7 +124,14 @@ fn matches_rust_bit_for_bit() {
 fn short_slices_panic_instead_of_reading_past_them() {
     let lib = library();
     let mut regs = vec![0.0; 16];
-    lib.run(0, &mut regs, &[1.0], &[1.0], &[1.0], 0.0, &[true, false]);
+    let at = Inputs {
+        y: &[1.0],
+        yp: &[1.0],
+        p: &[1.0],
+        t: 0.0,
+        modes: &[true, false],
+    };
+    lib.run(0, &mut regs, &at);
 }
 
 #[test]

@@ -330,7 +330,14 @@ impl System {
         match self.native.as_ref().and_then(|code| code.ready()) {
             Some(lib) => {
                 tape.check_modes(at.modes);
-                lib.run(id as usize, regs, at.y, at.yp, at.p, at.t, at.modes);
+                let inputs = fairway_native::Inputs {
+                    y: at.y,
+                    yp: at.yp,
+                    p: at.p,
+                    t: at.t,
+                    modes: at.modes,
+                };
+                lib.run(id as usize, regs, &inputs);
             }
             None => {
                 tape.load(regs, at);
