@@ -17,6 +17,9 @@
 //! fuses nothing it is not asked to), comparisons are ordered like Rust's, and every other
 //! function (`sin`, `exp`, `pow`, `min`, `atan2`, ...) is a call to the caller's own
 //! `extern "C"` function, which calls the same Rust implementation the interpreter calls.
+//! The one freedom left is the sign and payload of a NaN computed from two NaNs, which IEEE-754
+//! leaves to the implementation (x86 returns the first operand's) and which therefore follows
+//! each compiler's choice of operand order.
 
 mod emit;
 
