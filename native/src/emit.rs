@@ -13,7 +13,7 @@ use cranelift_module::Module;
 
 use std::ops::Range;
 
-use crate::{NativeError, Needs, Op, Slot, Source, TapeDesc};
+use crate::{Combine, NativeError, Needs, Op, Slot, Source, TapeDesc};
 
 /// What a slot holds before the body runs.
 #[derive(Clone, Copy)]
@@ -134,6 +134,15 @@ pub(crate) fn signature(module: &JITModule) -> Signature {
     sig
 }
 
+/// Starts the function's one block and returns its parameters.
+fn entry_block(b: &mut FunctionBuilder<'_>) -> Vec<Value> {
+    let block = b.create_block();
+    b.append_block_params_for_function_params(block);
+    b.switch_to_block(block);
+    b.seal_block(block);
+    b.block_params(block).to_vec()
+}
+
 /// Byte offset of element `i` of an `f64` array.
 fn offset(i: usize) -> Result<i32, NativeError> {
     i.checked_mul(8)
@@ -208,11 +217,7 @@ pub(crate) fn body(
     let end = range.end;
 
     let mut b = FunctionBuilder::new(func, fctx);
-    let block = b.create_block();
-    b.append_block_params_for_function_params(block);
-    b.switch_to_block(block);
-    b.seal_block(block);
-    let params = b.block_params(block).to_vec();
+    let params = entry_block(&mut b);
     let (regs, y, yp, p, t, modes) = (
         params[0], params[1], params[2], params[3], params[4], params[5],
     );
@@ -427,4 +432,70 @@ impl Inputs<'_> {
         Ok(b.ins()
             .load(types::F64, self.flags, base, offset(i as usize)?))
     }
+}
+
+/// Checks a combine and returns the register-file and output lengths it reads and writes.
+pub(crate) fn combine_needs(c: &Combine<'_>) -> Result<(usize, usize), NativeError> {
+    if c.positions.len() != c.terms.len() {
+        return Err(NativeError::Invalid(format!(
+            "{} positions for {} terms",
+            c.positions.len(),
+            c.terms.len()
+        )));
+    }
+    let regs = c
+        .terms
+        .iter()
+        .flat_map(|&(a, b)| [Some(a), b])
+        .flatten()
+        .map(|s| s as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let out = c
+        .positions
+        .iter()
+        .map(|&p| p as usize + 1)
+        .max()
+        .unwrap_or(0);
+    Ok((regs, out))
+}
+
+/// `(regs, cj, out)`, nothing returned.
+pub(crate) fn combine_signature(module: &JITModule) -> Signature {
+    let ptr = module.target_config().pointer_type();
+    let mut sig = module.make_signature();
+    for ty in [ptr, types::F64, ptr] {
+        sig.params.push(AbiParam::new(ty));
+    }
+    sig
+}
+
+/// Writes terms `range` of `c` into `func` (whose signature is already [`combine_signature`]).
+pub(crate) fn combine_body(
+    c: &Combine<'_>,
+    range: Range<usize>,
+    func: &mut Function,
+    fctx: &mut FunctionBuilderContext,
+) -> Result<(), NativeError> {
+    let mut b = FunctionBuilder::new(func, fctx);
+    let params = entry_block(&mut b);
+    let (regs, cj, out) = (params[0], params[1], params[2]);
+    let flags = MemFlags::trusted();
+    for k in range {
+        let (a, bs) = c.terms[k];
+        let va = b.ins().load(types::F64, flags, regs, offset(a as usize)?);
+        let v = match bs {
+            Some(s) => {
+                let vb = b.ins().load(types::F64, flags, regs, offset(s as usize)?);
+                let m = b.ins().fmul(cj, vb);
+                b.ins().fadd(va, m)
+            }
+            None => va,
+        };
+        b.ins()
+            .store(flags, v, out, offset(c.positions[k] as usize)?);
+    }
+    b.ins().return_(&[]);
+    b.finalize();
+    Ok(())
 }

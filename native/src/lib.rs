@@ -25,10 +25,15 @@ mod emit;
 
 use std::fmt;
 
+use std::ops::Range;
+
+use cranelift_codegen::ir::{self, Signature};
 use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::settings::{self, Configurable};
+use cranelift_codegen::Context;
+use cranelift_frontend::FunctionBuilderContext;
 use cranelift_jit::{JITBuilder, JITModule};
-use cranelift_module::{default_libcall_names, Module};
+use cranelift_module::{default_libcall_names, FuncId, Module};
 use thiserror::Error;
 
 /// Index of a register.
@@ -121,6 +126,18 @@ pub struct TapeDesc<'a> {
     pub results: &'a [Slot],
 }
 
+/// A pass over a register file a tape has filled: `out[positions[k]] = regs[a] + cj * regs[b]`
+/// for term `k = (a, Some(b))`, `out[positions[k]] = regs[a]` for `(a, None)`; one multiply and
+/// one add, two roundings, as the interpreter's epilogue (the Jacobian's `∂F/∂y + cj·∂F/∂y'`
+/// written into the matrix).
+#[derive(Clone, Copy, Debug)]
+pub struct Combine<'a> {
+    /// `(a, b)` per term.
+    pub terms: &'a [(Slot, Option<Slot>)],
+    /// Where each term goes in `out`, `positions.len() == terms.len()`.
+    pub positions: &'a [u32],
+}
+
 /// Why a tape could not be compiled.
 #[derive(Debug, Error)]
 pub enum NativeError {
@@ -170,6 +187,16 @@ struct Function {
     needs: Needs,
 }
 
+/// A compiled [`Combine`]: `(regs, cj, out)`.
+type CombineEntry = unsafe extern "C" fn(*const f64, f64, *mut f64);
+
+/// One combine's code, chunked like a tape's, and the lengths it reads and writes.
+struct Combiner {
+    entries: Vec<CombineEntry>,
+    regs: usize,
+    out: usize,
+}
+
 /// Instructions per generated function. Cranelift's register allocator costs more than linear
 /// time in the size of a function; on the golfer's tapes, 100-instruction chunks compiled 2x
 /// faster than 1,000-instruction ones and ran as fast (values crossing a chunk boundary go
@@ -182,6 +209,7 @@ const CHUNK: usize = 100;
 /// allocates.
 pub struct Library {
     functions: Vec<Function>,
+    combiners: Vec<Combiner>,
     /// Owns the executable memory the entries point into; `None` only while dropping.
     module: Option<JITModule>,
 }
@@ -206,6 +234,7 @@ impl Drop for Library {
     fn drop(&mut self) {
         if let Some(module) = self.module.take() {
             self.functions.clear();
+            self.combiners.clear();
             // SAFETY: the entries pointing into this memory were just dropped, and no call can be
             // running (`drop` has exclusive access to the library).
             unsafe { module.free_memory() };
@@ -235,6 +264,37 @@ fn host_isa() -> Result<OwnedTargetIsa, NativeError> {
         .map_err(|e| NativeError::Cranelift(e.to_string()))
 }
 
+/// Defines one function of signature `sig` per [`CHUNK`] of `n` items (one function if `n` is
+/// 0), the body of each written by `body(module, range, func, fctx)`.
+fn define_chunks(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    fctx: &mut FunctionBuilderContext,
+    n: usize,
+    sig: &Signature,
+    mut body: impl FnMut(
+        &JITModule,
+        Range<usize>,
+        &mut ir::Function,
+        &mut FunctionBuilderContext,
+    ) -> Result<(), NativeError>,
+) -> Result<Vec<FuncId>, NativeError> {
+    let mut ids = Vec::new();
+    for start in (0..n.max(1)).step_by(CHUNK) {
+        ctx.func.signature = sig.clone();
+        body(module, start..(start + CHUNK).min(n), &mut ctx.func, fctx)?;
+        let id = module
+            .declare_anonymous_function(&ctx.func.signature)
+            .map_err(|e| NativeError::Cranelift(e.to_string()))?;
+        module
+            .define_function(id, ctx)
+            .map_err(|e| NativeError::Cranelift(format!("{e:?}")))?;
+        module.clear_context(ctx);
+        ids.push(id);
+    }
+    Ok(ids)
+}
+
 /// Whether machine code can be made on this host (`Err` says why not).
 pub fn host_supported() -> Result<(), NativeError> {
     host_isa().map(drop)
@@ -248,52 +308,75 @@ impl Library {
     /// [`NativeError::Invalid`] for an inconsistent description; [`NativeError::Cranelift`] if
     /// code generation or mapping the memory fails.
     pub fn compile(tapes: &[TapeDesc<'_>]) -> Result<Self, NativeError> {
+        Self::compile_with(tapes, &[])
+    }
+
+    /// [`compile`](Self::compile), plus one function per combine (run by
+    /// [`combine`](Self::combine), combine `j` is `combines[j]`).
+    ///
+    /// # Errors
+    /// As [`compile`](Self::compile).
+    pub fn compile_with(
+        tapes: &[TapeDesc<'_>],
+        combines: &[Combine<'_>],
+    ) -> Result<Self, NativeError> {
         let isa = host_isa()?;
         let mut module = JITModule::new(JITBuilder::with_isa(isa, default_libcall_names()));
-        let mut ids = Vec::with_capacity(tapes.len());
         let mut ctx = module.make_context();
         let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
+        let mut tape_ids = Vec::with_capacity(tapes.len());
         for tape in tapes {
             let needs = emit::needs(tape)?;
             let plan = emit::Plan::new(tape)?;
-            let n = tape.ops.len();
-            let mut chunks = Vec::new();
-            for start in (0..n.max(1)).step_by(CHUNK) {
-                ctx.func.signature = emit::signature(&module);
-                let range = start..(start + CHUNK).min(n);
-                emit::body(&module, tape, &plan, range, &mut ctx.func, &mut fctx)?;
-                let id = module
-                    .declare_anonymous_function(&ctx.func.signature)
-                    .map_err(|e| NativeError::Cranelift(e.to_string()))?;
-                module
-                    .define_function(id, &mut ctx)
-                    .map_err(|e| NativeError::Cranelift(format!("{e:?}")))?;
-                module.clear_context(&mut ctx);
-                chunks.push(id);
-            }
-            ids.push((chunks, needs));
+            let sig = emit::signature(&module);
+            let chunks = define_chunks(&mut module, &mut ctx, &mut fctx, tape.ops.len(), &sig, {
+                |m, range, func, fctx| emit::body(m, tape, &plan, range, func, fctx)
+            })?;
+            tape_ids.push((chunks, needs));
+        }
+        let mut combine_ids = Vec::with_capacity(combines.len());
+        for c in combines {
+            let (regs, out) = emit::combine_needs(c)?;
+            let sig = emit::combine_signature(&module);
+            let chunks = define_chunks(&mut module, &mut ctx, &mut fctx, c.terms.len(), &sig, {
+                |_, range, func, fctx| emit::combine_body(c, range, func, fctx)
+            })?;
+            combine_ids.push((chunks, regs, out));
         }
         module
             .finalize_definitions()
             .map_err(|e| NativeError::Cranelift(e.to_string()))?;
-        let functions = ids
+        let address = |id| module.get_finalized_function(id);
+        let functions = tape_ids
             .into_iter()
-            .map(|(chunks, needs)| {
-                let entries = chunks
+            .map(|(chunks, needs)| Function {
+                // SAFETY: each address is the finalized code of a function whose Cranelift
+                // signature (`emit::signature`) is `Entry`'s in the host's default calling
+                // convention, the C convention `extern "C"` means here.
+                entries: chunks
                     .into_iter()
-                    .map(|id| {
-                        let ptr = module.get_finalized_function(id);
-                        // SAFETY: `ptr` is the finalized code of a function whose Cranelift
-                        // signature (`emit::signature`) is `Entry`'s in the host's default
-                        // calling convention, the C convention `extern "C"` means here.
-                        unsafe { std::mem::transmute::<*const u8, Entry>(ptr) }
+                    .map(|id| unsafe { std::mem::transmute::<*const u8, Entry>(address(id)) })
+                    .collect(),
+                needs,
+            })
+            .collect();
+        let combiners = combine_ids
+            .into_iter()
+            .map(|(chunks, regs, out)| Combiner {
+                // SAFETY: as above, with `emit::combine_signature`, which is `CombineEntry`'s.
+                entries: chunks
+                    .into_iter()
+                    .map(|id| unsafe {
+                        std::mem::transmute::<*const u8, CombineEntry>(address(id))
                     })
-                    .collect();
-                Function { entries, needs }
+                    .collect(),
+                regs,
+                out,
             })
             .collect();
         Ok(Self {
             functions,
+            combiners,
             module: Some(module),
         })
     }
@@ -342,6 +425,30 @@ impl Library {
                     modes.as_ptr().cast::<u8>(),
                 )
             }
+        }
+    }
+}
+
+impl Library {
+    /// Runs combine `j` on `regs` (filled by a tape) with `cj`, writing its positions of `out`
+    /// (the others are left as they were).
+    ///
+    /// # Panics
+    /// If `j` is out of range, or a slice is shorter than what combine `j` reads or writes.
+    #[inline]
+    pub fn combine(&self, j: usize, regs: &[f64], cj: f64, out: &mut [f64]) {
+        let c = &self.combiners[j];
+        assert!(
+            regs.len() >= c.regs && out.len() >= c.out,
+            "native combine {j} called with slices shorter than it reads ({}) or writes ({})",
+            c.regs,
+            c.out
+        );
+        for entry in &c.entries {
+            // SAFETY: the code reads only `regs[..c.regs]` and writes only `out[..c.out]`
+            // (`emit::combine_needs` computed both from the description the code was made
+            // from), checked above; the memory it lives in is owned by `self`.
+            unsafe { entry(regs.as_ptr(), cj, out.as_mut_ptr()) }
         }
     }
 }

@@ -148,3 +148,53 @@ fn reading_an_unwritten_temporary_is_an_error() {
         Err(NativeError::Invalid(_))
     ));
 }
+
+/// A tape with nothing in it (the combines need no tape).
+const EMPTY: TapeDesc<'static> = TapeDesc {
+    consts: &[],
+    inputs: &[],
+    ops: &[],
+    dests: &[],
+    results: &[],
+};
+
+#[test]
+fn combine_is_one_multiply_and_one_add_per_term() {
+    let terms = [(0, Some(1)), (2, None), (1, Some(2))];
+    let positions = [4, 0, 2];
+    let lib = Library::compile_with(
+        &[EMPTY],
+        &[Combine {
+            terms: &terms,
+            positions: &positions,
+        }],
+    )
+    .expect("compiles");
+    let regs = [0.1, 0.2 + 1e-17, -3.7];
+    for cj in [0.0, 1.0, 1.0 / 3.0, -2.5e6] {
+        let mut out = [f64::NAN; 5];
+        lib.combine(0, &regs, cj, &mut out);
+        let want = [
+            regs[2],
+            f64::NAN,
+            regs[1] + cj * regs[2],
+            f64::NAN,
+            regs[0] + cj * regs[1],
+        ];
+        assert_eq!(out.map(same_bits), want.map(same_bits), "cj = {cj}");
+    }
+}
+
+#[test]
+#[should_panic(expected = "shorter than it reads")]
+fn combine_checks_its_slices() {
+    let lib = Library::compile_with(
+        &[EMPTY],
+        &[Combine {
+            terms: &[(0, Some(1))],
+            positions: &[3],
+        }],
+    )
+    .expect("compiles");
+    lib.combine(0, &[1.0, 2.0], 1.0, &mut [0.0; 3]);
+}

@@ -8,12 +8,11 @@
 //! freedom left is the sign and payload of a NaN made from two NaNs, which IEEE-754 leaves to
 //! the implementation (see the crate docs of `fairway_native`).
 
-use std::borrow::Borrow;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::thread;
 
-use fairway_native::{Library, NativeError, Op, Source, TapeDesc};
+use fairway_native::{Combine, Library, NativeError, Op, Source, TapeDesc};
 
 use crate::expr::UnaryOp;
 
@@ -164,35 +163,49 @@ fn translate(tape: &Tape) -> Translated {
     }
 }
 
-/// Machine code of a system's tapes, made once, by whichever thread gets there first.
+/// What a system's machine code is made from: its six tapes (function `i` is tape `i`) and the
+/// Jacobian's `∂F/∂y + cj·∂F/∂y'` pairs, combined into the pattern's values ([`VALUES`]) or
+/// into the dense column-major matrix ([`DENSE`]).
+#[derive(Clone, Debug)]
+pub(crate) struct NativeInput {
+    pub tapes: Vec<Tape>,
+    /// `(∂F/∂y slot, ∂F/∂y' slot)` per pattern entry (no second slot for an ODE).
+    pub terms: Vec<(u32, Option<u32>)>,
+    /// Position of each pattern entry in the dense matrix.
+    pub dense: Vec<u32>,
+}
+
+/// Combine writing the pattern's values.
+pub(crate) const VALUES: usize = 0;
+/// Combine writing the dense matrix.
+pub(crate) const DENSE: usize = 1;
+
+/// Machine code of a system, made once, by whichever thread gets there first.
 #[derive(Debug, Default)]
 pub(crate) struct NativeCode {
     cell: OnceLock<Result<Library, String>>,
 }
 
 impl NativeCode {
-    /// Starts compiling `tapes` on a background thread (or, if no thread can be started, on this
-    /// one).
-    pub fn start(tapes: [&Tape; 6]) -> Arc<Self> {
+    /// Starts compiling `input` on a background thread. If no thread can be started, the
+    /// interpreter runs until [`finish`](Self::finish) is called.
+    pub fn start(input: NativeInput) -> Arc<Self> {
         let code = Arc::new(Self::default());
-        let owned: Vec<Tape> = tapes.iter().map(|&t| t.clone()).collect();
         let background = Arc::clone(&code);
-        let spawned = thread::Builder::new()
+        // A failed spawn drops the input; `finish` makes it again.
+        let _ = thread::Builder::new()
             .name("fairway-jit".into())
             .spawn(move || {
-                background.finish(&owned);
+                background.finish(|| input);
             });
-        if spawned.is_err() {
-            code.finish(&tapes);
-        }
         code
     }
 
-    /// The machine code of `tapes` (the same tapes [`start`](Self::start) was given), compiled
-    /// here if no thread has begun yet, else waited for.
-    pub fn finish<T: Borrow<Tape>>(&self, tapes: &[T]) -> &Result<Library, String> {
+    /// The machine code, compiled here from `input()` if no thread has begun yet, else waited
+    /// for.
+    pub fn finish(&self, input: impl FnOnce() -> NativeInput) -> &Result<Library, String> {
         self.cell
-            .get_or_init(|| compile(tapes).map_err(|e| e.to_string()))
+            .get_or_init(|| compile(&input()).map_err(|e| e.to_string()))
     }
 
     /// The machine code, if it is ready (one atomic load: this is on every evaluation's path).
@@ -207,11 +220,11 @@ impl NativeCode {
     }
 }
 
-/// Compiles `tapes` (function `i` is tape `i`).
-fn compile<T: Borrow<Tape>>(tapes: &[T]) -> Result<Library, NativeError> {
-    let tapes: Vec<&Tape> = tapes.iter().map(Borrow::borrow).collect();
-    let translated: Vec<Translated> = tapes.iter().map(|t| translate(t)).collect();
-    let descs: Vec<TapeDesc<'_>> = tapes
+/// Compiles `input`.
+fn compile(input: &NativeInput) -> Result<Library, NativeError> {
+    let translated: Vec<Translated> = input.tapes.iter().map(translate).collect();
+    let descs: Vec<TapeDesc<'_>> = input
+        .tapes
         .iter()
         .zip(&translated)
         .map(|(t, tr)| TapeDesc {
@@ -222,5 +235,16 @@ fn compile<T: Borrow<Tape>>(tapes: &[T]) -> Result<Library, NativeError> {
             results: &t.results,
         })
         .collect();
-    Library::compile(&descs)
+    let values: Vec<u32> = (0..input.terms.len() as u32).collect();
+    let combines = [
+        Combine {
+            terms: &input.terms,
+            positions: &values,
+        },
+        Combine {
+            terms: &input.terms,
+            positions: &input.dense,
+        },
+    ];
+    Library::compile_with(&descs, &combines)
 }

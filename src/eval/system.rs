@@ -13,7 +13,7 @@ use crate::expr::{CmpOp, ExprArena, ExprId};
 use super::compile::{compile, Ifs};
 use super::events::{reachable, Condition, Conditions, IfSemantics};
 use super::jacobian::JacobianPlan;
-use super::native::{Backend, NativeCode};
+use super::native::{Backend, NativeCode, NativeInput, DENSE, VALUES};
 use super::spec::{EvalError, Point, TapeStats};
 use super::tape::{Instr, Slot, Tape};
 
@@ -212,7 +212,7 @@ impl System {
     /// when the switch happens, and compiling a model costs no more time than before).
     pub fn with_backend(mut self, backend: Backend) -> Self {
         self.native = match backend {
-            Backend::Native => Some(NativeCode::start(self.tapes())),
+            Backend::Native => Some(NativeCode::start(self.native_input())),
             Backend::Interpreter => None,
         };
         self
@@ -229,6 +229,18 @@ impl System {
         ]
     }
 
+    /// What the machine code is made from.
+    fn native_input(&self) -> NativeInput {
+        let yp = |k: usize| self.jac_yp.get(k).copied();
+        NativeInput {
+            tapes: self.tapes().map(Tape::clone).to_vec(),
+            terms: (0..self.jac_y.len())
+                .map(|k| (self.jac_y[k], yp(k)))
+                .collect(),
+            dense: self.dense_index.clone(),
+        }
+    }
+
     /// The backend asked for.
     pub fn backend(&self) -> Backend {
         match self.native {
@@ -241,7 +253,7 @@ impl System {
     /// one has not started) and returns the backend that runs from now on.
     pub fn wait_for_native(&self) -> Backend {
         match &self.native {
-            Some(code) if code.finish(&self.tapes()).is_ok() => Backend::Native,
+            Some(code) if code.finish(|| self.native_input()).is_ok() => Backend::Native,
             _ => Backend::Interpreter,
         }
     }
@@ -327,7 +339,7 @@ impl System {
     /// if there is some, else the interpreter.
     fn exec(&self, id: TapeId, regs: &mut [f64], at: &Point) {
         let tape = self.tape(id);
-        match self.native.as_ref().and_then(|code| code.ready()) {
+        match self.ready() {
             Some(lib) => {
                 tape.check_modes(at.modes);
                 let inputs = fairway_native::Inputs {
@@ -344,6 +356,12 @@ impl System {
                 tape.run(regs, at.modes);
             }
         }
+    }
+
+    /// The machine code, if it was asked for and is ready.
+    #[inline]
+    fn ready(&self) -> Option<&fairway_native::Library> {
+        self.native.as_ref()?.ready()
     }
 
     fn tape(&self, id: TapeId) -> &Tape {
@@ -400,7 +418,9 @@ impl System {
     pub fn jacobian(&self, ws: &mut Workspace, at: &Point, cj: f64, values: &mut [f64]) {
         assert_eq!(values.len(), self.pattern.len(), "jacobian buffer length");
         let regs = self.run_jacobian(ws, at);
-        if self.jac_yp.is_empty() {
+        if let Some(lib) = self.ready() {
+            lib.combine(VALUES, regs, cj, values);
+        } else if self.jac_yp.is_empty() {
             for (v, &a) in values.iter_mut().zip(&self.jac_y) {
                 *v = regs[a as usize];
             }
@@ -420,7 +440,9 @@ impl System {
         );
         let regs = self.run_jacobian(ws, at);
         out.fill(0.0);
-        if self.jac_yp.is_empty() {
+        if let Some(lib) = self.ready() {
+            lib.combine(DENSE, regs, cj, out);
+        } else if self.jac_yp.is_empty() {
             for (&d, &a) in self.dense_index.iter().zip(&self.jac_y) {
                 out[d as usize] = regs[a as usize];
             }
