@@ -170,7 +170,12 @@ fn the_flexible_swing_beside_the_rigid_one() {
         f.peak_speed_mps
     );
     assert_eq!(r.shaft.u_lead_m.max, 0.0);
-    assert_eq!(r.club_loss_j, 0.0);
+    // Nothing dissipates in the rigid club: its swing's losses are all the turf's (the head
+    // comes down onto it with this club, docs/golf-model.md section 13).
+    let club_loss = rigid.series("club.W_loss").expect("club.W_loss");
+    assert!(club_loss.iter().all(|&w| w == 0.0));
+    let turf = rigid.series("W_turf").expect("W_turf");
+    assert_eq!(r.club_loss_j, turf[turf.len() - 1]);
 }
 
 /// States and unknowns (states + algebraic) the flexible golfer gives IDA.
