@@ -368,7 +368,7 @@ impl Driver {
             .iter()
             .map(|f| f.r[2] + BALL_RADIUS_M * f.normal()[2])
             .collect();
-        let (clearance, gap) = self.ground_clearance(&swing, &h);
+        let (clearance, gap) = ground::clearance(&swing.result, &h);
         let t = &res.times;
         let start = t.partition_point(|&s| s < swing.metrics.top_of_backswing_s);
         let low = t
@@ -539,22 +539,6 @@ impl Driver {
             })?;
         set.set(z_land, BALL_RADIUS_M).map_err(FlightError::from)?;
         Ok(self.flight.fly_with(launch, air, &set)?)
-    }
-
-    /// What the ground rule measures in `swing` ([`ground`]): the sole's gap above the turf if
-    /// the golfer model has the turf contact, else the face centre's height `h` above its
-    /// address height.
-    fn ground_clearance(&self, swing: &Swing, h: &[f64]) -> (ground::Clearance, Vec<f64>) {
-        match swing.result.column(ground::TURF_PENETRATION_VAR) {
-            Some(j) => (
-                ground::Clearance::Turf,
-                swing.result.rows.iter().map(|r| -r[j]).collect(),
-            ),
-            None => (
-                ground::Clearance::AddressHeight,
-                h.iter().map(|z| z - h[0]).collect(),
-            ),
-        }
     }
 
     /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).

@@ -41,7 +41,7 @@ use serde::Serialize;
 
 use crate::optimize::{self, Bound, OptimizeError};
 
-use super::drive::ground::{self, Clearance};
+use super::drive::ground;
 use super::drive::{angles, GROUND_TOLERANCE_M};
 use super::swing::{Swing, SwingError, SwingFile, SwingModel};
 use crate::sim::{FlatVarId, ParamId, ParamSet, ParamSetError};
@@ -424,9 +424,6 @@ pub struct SwingCalibration {
     head_v: [usize; 3],
     face_n: [usize; 3],
     joints: [usize; 6],
-    /// The turf contact's penetration, if the golfer stands on turf (else the ground rule reads
-    /// the face centre's height: [`ground`]).
-    turf: Option<usize>,
 }
 
 impl SwingCalibration {
@@ -456,7 +453,6 @@ impl SwingCalibration {
             var("face_rot.R_12")?,
             var("face_rot.R_13")?,
         ];
-        let turf = c.var_id(ground::TURF_PENETRATION_VAR).map(FlatVarId::index);
         let mut joints = [0; 6];
         for (j, (name, _, _)) in joints.iter_mut().zip(JOINT_RANGES_DEG) {
             *j = var(name)?;
@@ -469,7 +465,6 @@ impl SwingCalibration {
             head_v,
             face_n,
             joints,
-            turf,
         })
     }
 
@@ -530,13 +525,7 @@ impl SwingCalibration {
         let n = at_impact(self.face_n);
         let horizontal = v[0].hypot(v[1]);
         let until = t.partition_point(|&x| x <= time);
-        let (kind, gap): (Clearance, Vec<f64>) = match self.turf {
-            Some(j) => (Clearance::Turf, (0..t.len()).map(|k| -row(k, j)).collect()),
-            None => (
-                Clearance::AddressHeight,
-                z.iter().map(|h| h - z[0]).collect(),
-            ),
-        };
+        let (kind, gap) = ground::clearance(&s.result, &z);
         let ground_depth_m =
             ground::deepest(t, &gap, kind, time).map_or(f64::NEG_INFINITY, |d| d.0);
         let range_excess_deg = self

@@ -13,6 +13,8 @@
 //! to the face centre's height, and any sinking below its address height, the takeaway
 //! included, is the head going through the ground.
 
+use crate::sim::SimResult;
+
 /// Flat name of the turf contact's penetration in the golfer model (m, negative: the sole's gap).
 pub const TURF_PENETRATION_VAR: &str = "turf.delta";
 
@@ -37,6 +39,19 @@ pub enum Clearance {
     Turf,
     /// The face centre's height above address: no ground in the model.
     AddressHeight,
+}
+
+/// What the rule measures in a recorded swing `result`: the sole's gap above the turf
+/// (`-turf.delta`) if the golfer model has the turf contact, else the face centre's heights `h`
+/// (one per recorded row) above the first, its address height.
+pub fn clearance(result: &SimResult, h: &[f64]) -> (Clearance, Vec<f64>) {
+    match result.column(TURF_PENETRATION_VAR) {
+        Some(j) => (Clearance::Turf, result.rows.iter().map(|r| -r[j]).collect()),
+        None => (
+            Clearance::AddressHeight,
+            h.iter().map(|z| z - h[0]).collect(),
+        ),
+    }
 }
 
 /// The deepest touch of the ground before `tc` that the rule counts: `(depth, time)` (m, s) of
