@@ -173,11 +173,24 @@ fn candidate_json(c: &Candidate) -> Value {
     v
 }
 
-fn json_report(a: &DriveArgs, club: &Path, d: &Drive) -> Value {
+/// The winner's numbers and why the drive is discarded, if it is (`fairway optimize` reports
+/// its best swing's drive with it).
+pub(super) fn outcome_json(d: &Drive) -> Value {
     let mut v = match d.winner() {
         Some(c) => candidate_json(c),
         None => json!({}),
     };
+    if let Some(o) = v.as_object_mut() {
+        o.insert(
+            "discarded".into(),
+            json!(d.discarded.as_ref().map(ToString::to_string)),
+        );
+    }
+    v
+}
+
+fn json_report(a: &DriveArgs, club: &Path, d: &Drive) -> Value {
+    let mut v = outcome_json(d);
     if let Some(o) = v.as_object_mut() {
         o.insert(
             "swing".into(),
@@ -190,10 +203,6 @@ fn json_report(a: &DriveArgs, club: &Path, d: &Drive) -> Value {
         o.insert("impact".into(), json!(a.impact));
         o.insert("aero".into(), json!(a.aero));
         o.insert(
-            "discarded".into(),
-            json!(d.discarded.as_ref().map(ToString::to_string)),
-        );
-        o.insert(
             "candidates".into(),
             Value::Array(d.candidates.iter().map(candidate_json).collect()),
         );
@@ -201,7 +210,8 @@ fn json_report(a: &DriveArgs, club: &Path, d: &Drive) -> Value {
     v
 }
 
-fn text_report(file: &SwingFile, club: &Path, d: &Drive) -> String {
+/// The drive beside the paper's numbers, with its candidates.
+pub(super) fn text_report(file: &SwingFile, club: &Path, d: &Drive) -> String {
     let mut out = String::new();
     outln!(
         out,

@@ -8,6 +8,7 @@ mod fit_swing;
 mod flight;
 pub mod interrupt;
 mod modes;
+mod optimize;
 mod output;
 mod progress;
 mod recording;
@@ -87,6 +88,10 @@ enum Command {
     /// The paper's drive: swing once, strike a teed ball at the candidate instants, fly each
     /// launch, keep the longest carry; printed beside the paper's numbers.
     Drive(Box<drive::DriveArgs>),
+    /// The paper's swing optimization: search the 13 Table-1 variables for the longest legal
+    /// carry (global then local NLopt pass, seeded starts on the cores, a resumable log), and
+    /// write the best swing as a swing file.
+    Optimize(Box<optimize::OptimizeArgs>),
 }
 
 /// A failure, classified for the exit code.
@@ -192,6 +197,7 @@ pub fn main() -> ExitCode {
         Command::Flight(a) => flight::run(a),
         Command::Swing(a) => swing::run(a),
         Command::Drive(a) => drive::run(a),
+        Command::Optimize(a) => optimize::run(a),
         Command::FitAero(a) => fit_aero::run(a),
         Command::FitSwing(a) => fit_swing::run(a),
     };

@@ -19,6 +19,8 @@ pub struct Progress {
     began: Instant,
     bar: Option<ProgressBar>,
     stop: fn() -> bool,
+    /// How the best objective is shown (`fairway optimize` shows a carry).
+    shown: fn(f64) -> String,
 }
 
 impl Progress {
@@ -42,18 +44,36 @@ impl Progress {
             began: Instant::now(),
             bar,
             stop,
+            shown: |v| format!("{v:.6}"),
         }
+    }
+
+    /// Shows the best objective with `shown` instead of as a bare number.
+    pub fn showing_best(mut self, shown: fn(f64) -> String) -> Self {
+        self.shown = shown;
+        self
     }
 
     /// Records one evaluation; breaks when the stop predicate says so.
     pub fn observe(&mut self, e: &Evaluation) -> ControlFlow<()> {
+        self.record(!e.failed, e.value);
+        if (self.stop)() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+
+    /// Records one evaluation of objective `value` (`ok`: it did not fail), without deciding
+    /// whether to go on.
+    pub fn record(&mut self, ok: bool, value: f64) {
         self.done += 1;
-        if !e.failed && e.value < self.best {
-            self.best = e.value;
+        if ok && value < self.best {
+            self.best = value;
         }
         match &self.bar {
             Some(bar) => {
-                bar.set_message(format!("{:.6}", self.best));
+                bar.set_message((self.shown)(self.best));
                 bar.set_position(self.done);
             }
             None => {
@@ -62,11 +82,6 @@ impl Progress {
                     eprintln!("{}", self.line());
                 }
             }
-        }
-        if (self.stop)() {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
         }
     }
 
@@ -83,8 +98,13 @@ impl Progress {
         let rate = self.done as f64 / secs;
         let left = self.total.saturating_sub(self.done) as f64 / rate.max(1e-9);
         format!(
-            "{}: {}/{} evaluations, best {:.6}, {:.1}/s, about {:.0} s left",
-            self.what, self.done, self.total, self.best, rate, left
+            "{}: {}/{} evaluations, best {}, {:.1}/s, about {:.0} s left",
+            self.what,
+            self.done,
+            self.total,
+            (self.shown)(self.best),
+            rate,
+            left
         )
     }
 }

@@ -9,6 +9,7 @@ pub mod drive;
 pub mod flight;
 pub mod impact;
 pub mod launch;
+pub mod optimize;
 pub mod swing;
 pub mod swing_calibrate;
 

@@ -14,7 +14,10 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-pub use file::{Bounded, JointTiming, SwingFile, SwingFileError, SwingTimings, Switching};
+pub use file::{
+    Bounded, JointTiming, OrderViolation, SwingFile, SwingFileError, SwingTimings, Switching,
+    VARIABLE_NAMES,
+};
 pub use metrics::{analyse, Deflection, MetricsError, ShaftMetrics, SwingMetrics, SwingSeries};
 
 use crate::flatten::Redeclare;

@@ -191,6 +191,21 @@ pub struct JointTiming {
     pub down: Switching,
 }
 
+/// A generator that switches off before it switches on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrderViolation {
+    /// The switch-on time's name (derived names such as `P_on_down` included).
+    pub on: &'static str,
+    /// Its value, s.
+    pub on_value: f64,
+    /// The switch-off time's name.
+    pub off: &'static str,
+    /// Its value, s.
+    pub off_value: f64,
+    /// Index of the off time in [`VARIABLE_NAMES`].
+    pub off_index: usize,
+}
+
 /// Every generator timing of a swing plus `r` and `h_p`: what the golfer model needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwingTimings {
@@ -309,6 +324,36 @@ impl SwingFile {
         self.variables[k].value
     }
 
+    /// Every generator that would switch off before it switches on (the paper's box allows it:
+    /// `W_on_back` may reach 0.6 s and `W_off_back` start at 0.4 s), in the order of the
+    /// generators; `tau_deact` as for [`timings`](Self::timings), which refuses the first of
+    /// them.
+    pub fn order_violations(&self, tau_deact: f64) -> Vec<OrderViolation> {
+        let v = |k: usize| self.value(k);
+        // (on name, on value, off name, index of the off variable in the file)
+        let checks = [
+            ("P_on_back", 0.0, "P_off_back", 2),
+            ("TS_on_back", 0.0, "TS_off_back", 3),
+            ("A_on_back", 0.0, "A_off_back", 4),
+            ("W_on_back", v(5), "W_off_back", 6),
+            ("P_on_down", v(2) + tau_deact, "P_off_down", 7),
+            ("TS_on_down", v(3) + tau_deact, "TS_off_down", 8),
+            ("A_on_down", v(9), "A_off_down", 10),
+            ("W_on_down", v(11), "W_off_down", 12),
+        ];
+        checks
+            .into_iter()
+            .filter(|&(_, on_value, _, k)| v(k) < on_value)
+            .map(|(on, on_value, off, off_index)| OrderViolation {
+                on,
+                on_value,
+                off,
+                off_value: v(off_index),
+                off_index,
+            })
+            .collect()
+    }
+
     /// The full set of generator timings, derived with the paper's assumptions (module doc);
     /// `tau_deact` is the deactivation time constant, s (40 ms in the paper). Every generator
     /// must switch on no later than it switches off.
@@ -359,28 +404,14 @@ impl SwingFile {
                 },
             },
         };
-        // (on name, on value, off name, index of the off variable in the file)
-        let checks = [
-            ("P_on_back", 0.0, "P_off_back", 2),
-            ("TS_on_back", 0.0, "TS_off_back", 3),
-            ("A_on_back", 0.0, "A_off_back", 4),
-            ("W_on_back", w_on_b, "W_off_back", 6),
-            ("P_on_down", t.pelvis.down.on, "P_off_down", 7),
-            ("TS_on_down", t.torso_shoulder.down.on, "TS_off_down", 8),
-            ("A_on_down", a_on_d, "A_off_down", 10),
-            ("W_on_down", w_on_d, "W_off_down", 12),
-        ];
-        for (on, on_value, off, k) in checks {
-            let off_value = self.value(k);
-            if off_value < on_value {
-                return Err(SwingFileError::Order {
-                    loc: self.variables[k].loc.clone(),
-                    on,
-                    on_value,
-                    off,
-                    off_value,
-                });
-            }
+        if let Some(v) = self.order_violations(tau_deact).into_iter().next() {
+            return Err(SwingFileError::Order {
+                loc: self.variables[v.off_index].loc.clone(),
+                on: v.on,
+                on_value: v.on_value,
+                off: v.off,
+                off_value: v.off_value,
+            });
         }
         Ok(t)
     }
@@ -514,5 +545,33 @@ mod tests {
             .timings(tau)
             .unwrap_err()
             .to_string()
+    }
+}
+
+impl SwingFile {
+    /// The file as TOML in the format of `models/golf/swings/table1.toml` (every variable with
+    /// its bounds and value), which [`SwingFile::parse`] reads back to the same numbers: each
+    /// value is written in Rust's shortest round-trip form. `header` is written first as `#`
+    /// comment lines.
+    pub fn to_toml(&self, header: &str) -> String {
+        let mut out = String::new();
+        for line in header.lines() {
+            out.push_str(if line.is_empty() { "#" } else { "# " });
+            out.push_str(line);
+            out.push('\n');
+        }
+        if !header.is_empty() {
+            out.push('\n');
+        }
+        let quoted = |s: &str| toml::Value::String(s.to_string()).to_string();
+        out.push_str(&format!("description = {}\n", quoted(&self.description)));
+        out.push_str(&format!("source = {}\n\n[variables]\n", quoted(&self.source)));
+        for (name, b) in VARIABLE_NAMES.iter().zip(&self.variables) {
+            out.push_str(&format!(
+                "{name:<11} = {{ lower = {:?}, upper = {:?}, value = {:?} }}\n",
+                b.lower, b.upper, b.value
+            ));
+        }
+        out
     }
 }
