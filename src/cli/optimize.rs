@@ -10,15 +10,17 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use fairway::golf::drive::{DriveOptions, Driver, ImpactKind, DEFAULT_CANDIDATES};
+use fairway::golf::drive::{
+    Drive, DriveError, DriveOptions, Driver, ImpactKind, DEFAULT_CANDIDATES,
+};
 use fairway::golf::flight::{AeroModel, FlightModel};
 use fairway::golf::optimize::log::{self as runlog, Header, Log};
 use fairway::golf::optimize::multistart::{self, verify_replay};
 use fairway::golf::optimize::objective::YARD_M;
 use fairway::golf::optimize::{
-    Control, DriveEvaluator, Event, Evaluate, RunResult, RunSettings, StartPoints, SwingProblem,
+    Control, DriveEvaluator, Evaluate, Event, RunResult, RunSettings, StartPoints, SwingProblem,
 };
-use fairway::golf::swing::{self, SwingFile, SwingModel, CLUB_FLEXIBLE};
+use fairway::golf::swing::{self, SwingError, SwingFile, SwingModel, CLUB_FLEXIBLE};
 use fairway::optimize::{GlobalAlgorithm, LocalAlgorithm, StopReason};
 use serde_json::{json, Value};
 
@@ -162,7 +164,11 @@ fn problem(a: &OptimizeArgs, file: SwingFile) -> Result<SwingProblem, Failure> {
     for b in &a.bound {
         let parsed = b.split_once('=').and_then(|(name, range)| {
             let (lo, hi) = range.split_once(':')?;
-            Some((name.trim(), lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?))
+            Some((
+                name.trim(),
+                lo.trim().parse::<f64>().ok()?,
+                hi.trim().parse::<f64>().ok()?,
+            ))
         });
         let Some((name, lo, hi)) = parsed else {
             return Err(usage(format!("--bound `{b}`: expected NAME=LO:HI")));
@@ -311,7 +317,8 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
 
     let log = match (&a.resume, &replay) {
         (Some(path), Some(r)) => {
-            verify_replay(&evaluator, r).map_err(|e| usage(format!("--resume {}: {e}", path.display())))?;
+            verify_replay(&evaluator, r)
+                .map_err(|e| usage(format!("--resume {}: {e}", path.display())))?;
             Log::append_to(path, r)?
         }
         _ => Log::create(&a.log, &header)?,
@@ -336,10 +343,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
         observe: &observe,
     };
     let result = multistart::run(&problem, &evaluator, &settings, &control);
-    progress
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .finish();
+    progress.lock().unwrap_or_else(|p| p.into_inner()).finish();
     let result = result?;
     let interrupted = interrupt::requested();
 
@@ -349,9 +353,23 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
     let best_file = problem
         .swing_at(&best.fit.x, "optimized swing (fairway optimize)")
         .map_err(|e| anyhow!(e))?;
-    let drive = driver.drive(&best_file, &extra, &options)?;
+    // A search too short to find an executable swing has none to drive or write.
+    let executable = best_file
+        .order_violations(driver.swing_model().tau_deact())
+        .is_empty();
+    let drive = if executable {
+        match driver.drive(&best_file, &extra, &options) {
+            Ok(d) => Some(d),
+            Err(DriveError::Swing(SwingError::Metrics(_))) => None,
+            Err(e) => return Err(e.into()),
+        }
+    } else {
+        None
+    };
     let again = evaluator.evaluate(&best.fit.x);
-    if best.fit.value < multistart::FAILURE_SCORE && again.score.to_bits() != best.fit.value.to_bits() {
+    if best.fit.value < multistart::FAILURE_SCORE
+        && again.score.to_bits() != best.fit.value.to_bits()
+    {
         eprintln!(
             "warning: the best swing scored {} in the search and {} driven again",
             best.fit.value, again.score
@@ -364,15 +382,36 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
                 path.display(),
                 log_path(a).display()
             );
+        } else if drive.is_none() {
+            eprintln!(
+                "not writing {}: no drive of the run made a swing the golfer can execute and \
+                 finish (best: {}); give the run more drives",
+                path.display(),
+                again.discarded.as_deref().unwrap_or("-")
+            );
         } else {
             write_swing(path, &best_file, a, &result)?;
         }
     }
     let text = if a.json {
-        let v = json_report(&problem, &table1, &result, &drive, &settings, threads);
+        let v = json_report(
+            &problem,
+            &table1,
+            &result,
+            drive.as_ref(),
+            &settings,
+            threads,
+        );
         format!("{}\n", serde_json::to_string_pretty(&v)?)
     } else {
-        text_report(&problem, &table1, &result, &best_file, &drive, &club)
+        text_report(
+            &problem,
+            &table1,
+            &result,
+            &best_file,
+            drive.as_ref(),
+            &club,
+        )
     };
     emit(&text)?;
     if interrupted {
@@ -449,7 +488,7 @@ fn json_report(
     problem: &SwingProblem,
     table1: &SwingFile,
     r: &RunResult,
-    drive: &fairway::golf::drive::Drive,
+    drive: Option<&Drive>,
     settings: &RunSettings,
     threads: usize,
 ) -> Value {
@@ -503,7 +542,7 @@ fn json_report(
         "variables": variables,
         "table1": table,
         "at_bound": bounds,
-        "drive": drive_cli::outcome_json(drive),
+        "drive": drive.map(drive_cli::outcome_json),
         "starts": starts,
     })
 }
@@ -513,7 +552,7 @@ fn text_report(
     table1: &SwingFile,
     r: &RunResult,
     best_file: &SwingFile,
-    drive: &fairway::golf::drive::Drive,
+    drive: Option<&Drive>,
     club: &Path,
 ) -> String {
     let best = r.best_start();
@@ -552,8 +591,14 @@ fn text_report(
         "Table 1",
         "optimum"
     );
-    for ((v, &x), t) in problem.variables().iter().zip(&best.fit.x).zip(&table1.variables) {
-        let note = at_bound(x, v.lower, v.upper).map_or(String::new(), |s| format!("at the {s} bound"));
+    for ((v, &x), t) in problem
+        .variables()
+        .iter()
+        .zip(&best.fit.x)
+        .zip(&table1.variables)
+    {
+        let note =
+            at_bound(x, v.lower, v.upper).map_or(String::new(), |s| format!("at the {s} bound"));
         outln!(
             out,
             "  {:<12} {:>7.3} {:>7.3} {:>9.3} {:>9.4}  {note}",
@@ -564,11 +609,27 @@ fn text_report(
             x
         );
     }
-    out.push_str(&drive_cli::text_report(best_file, club, drive));
-    if let Some(c) = drive.winner().and_then(|c| c.shot.as_ref()) {
-        outln!(out, "  (carry {:.2} m = {:.2} yd)", c.carry_m, c.carry_m / YARD_M);
+    match drive {
+        Some(d) => {
+            out.push_str(&drive_cli::text_report(best_file, club, d));
+            if let Some(c) = d.winner().and_then(|c| c.shot.as_ref()) {
+                outln!(
+                    out,
+                    "  (carry {:.2} m = {:.2} yd)",
+                    c.carry_m,
+                    c.carry_m / YARD_M
+                );
+            }
+        }
+        None => outln!(
+            out,
+            "  no swing of the run can be executed and finished (a generator switching off \
+             before it switches on, or no downswing by 1.1 s): give it more drives"
+        ),
     }
-    if r.starts.iter().any(|s| s.fit.local.stop == StopReason::Interrupted || s.fit.global.stop == StopReason::Interrupted) {
+    if r.starts.iter().any(|s| {
+        s.fit.local.stop == StopReason::Interrupted || s.fit.global.stop == StopReason::Interrupted
+    }) {
         outln!(out, "  the run stopped before its budget was spent");
     }
     out

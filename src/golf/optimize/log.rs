@@ -241,8 +241,8 @@ impl Log {
             path: self.path.clone(),
             source,
         };
-        let mut text = serde_json::to_string(value)
-            .map_err(|e| io(std::io::Error::other(e.to_string())))?;
+        let mut text =
+            serde_json::to_string(value).map_err(|e| io(std::io::Error::other(e.to_string())))?;
         text.push('\n');
         // A poisoned lock only means another thread panicked mid-write; the file is still ours.
         let mut file = self.file.lock().unwrap_or_else(|p| p.into_inner());

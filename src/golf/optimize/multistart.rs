@@ -253,7 +253,15 @@ pub fn run(
                 if k >= budgets.len() {
                     break;
                 }
-                let r = one_start(problem, evaluator, settings, control, (k, budgets[k]), &tally, &stopped);
+                let r = one_start(
+                    problem,
+                    evaluator,
+                    settings,
+                    control,
+                    (k, budgets[k]),
+                    &tally,
+                    &stopped,
+                );
                 if r.is_err() {
                     stopped.store(true, Ordering::SeqCst);
                 }
@@ -269,7 +277,13 @@ pub fn run(
         }
     }
     let best = (0..starts.len())
-        .min_by(|&a, &b| starts[a].fit.value.total_cmp(&starts[b].fit.value).then(a.cmp(&b)))
+        .min_by(|&a, &b| {
+            starts[a]
+                .fit
+                .value
+                .total_cmp(&starts[b].fit.value)
+                .then(a.cmp(&b))
+        })
         .unwrap_or(0);
     Ok(RunResult {
         best,
@@ -336,7 +350,9 @@ fn one_start(
         let logged = control.replay.and_then(|r| r.records.get(&(k, index)));
         let (outcome, reused) = match logged {
             Some(r) => {
-                if let Some(j) = (0..x.len()).find(|&j| r.x.get(j).map(|v| v.to_bits()) != Some(x[j].to_bits())) {
+                if let Some(j) =
+                    (0..x.len()).find(|&j| r.x.get(j).map(|v| v.to_bits()) != Some(x[j].to_bits()))
+                {
                     *failure.borrow_mut() = Some(RunError::Replay {
                         start: k,
                         index,
@@ -367,7 +383,11 @@ fn one_start(
         {
             let mut b = best_after.borrow_mut();
             let prev = b.last().copied().unwrap_or(f64::INFINITY);
-            b.push(if outcome.score < prev { outcome.score } else { prev });
+            b.push(if outcome.score < prev {
+                outcome.score
+            } else {
+                prev
+            });
         }
         tally.evaluations.fetch_add(1, Ordering::SeqCst);
         if reused {
@@ -441,5 +461,57 @@ pub fn verify_replay(evaluator: &dyn Evaluate, replay: &Replay) -> Result<(), St
             "its first drive (start {} evaluation {}) scores {} with this model, the log says {logged}: the log is from a different golfer, club or flight model",
             first.start, first.index, now.score
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::golf::swing;
+
+    fn settings(evals: u32, local_evals: u32, starts: u32) -> RunSettings {
+        RunSettings {
+            global: GlobalAlgorithm::Crs2Lm,
+            local: LocalAlgorithm::Sbplx,
+            evals,
+            local_evals,
+            starts,
+            seed: 5,
+            population: 0,
+            local_step: 0.05,
+            local_xtol: 1e-4,
+            start_points: StartPoints::Random,
+        }
+    }
+
+    #[test]
+    fn the_budget_is_shared_exactly_among_the_starts() {
+        let b = settings(323, 81, 4).budgets().unwrap();
+        assert_eq!(b, vec![(59, 21), (60, 20), (60, 20), (59, 20)]);
+        let total: u32 = b.iter().map(|(g, l)| 1 + g + l).sum();
+        assert_eq!(total, 323);
+        assert!(settings(5, 4, 2).budgets().is_err());
+        assert!(settings(5, 0, 0).budgets().is_err());
+        assert_eq!(settings(6, 4, 2).budgets().unwrap(), vec![(0, 2), (0, 2)]);
+    }
+
+    #[test]
+    fn start_points_are_inside_the_bounds_and_depend_only_on_seed_and_start() {
+        let problem = SwingProblem::new(swing::table1().unwrap());
+        let s = settings(100, 0, 3);
+        let points: Vec<Vec<f64>> = (0..3).map(|k| s.start_point(&problem, k)).collect();
+        for p in &points {
+            for (x, v) in p.iter().zip(problem.variables()) {
+                assert!(*x >= v.lower && *x <= v.upper, "{} = {x}", v.name);
+            }
+        }
+        assert_ne!(points[0], points[1]);
+        assert_eq!(s.start_point(&problem, 1), points[1]);
+        let file_first = RunSettings {
+            start_points: StartPoints::File,
+            ..s
+        };
+        assert_eq!(file_first.start_point(&problem, 0), problem.file_point());
+        assert_eq!(file_first.start_point(&problem, 1), points[1]);
     }
 }

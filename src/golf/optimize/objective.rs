@@ -35,11 +35,11 @@
 
 use serde::Serialize;
 
-use crate::golf::swing::OrderViolation;
 use crate::golf::drive::{
     window::TEE_MAX_M, Discard, Drive, BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M,
     MAX_SPIN_AXIS_DEG,
 };
+use crate::golf::swing::OrderViolation;
 
 /// Metres in a yard (the international yard).
 pub const YARD_M: f64 = 0.9144;
@@ -98,7 +98,12 @@ impl Outcome {
             .sum();
         let names: Vec<String> = reversed
             .iter()
-            .map(|v| format!("{} {:.3} s < {} {:.3} s", v.off, v.off_value, v.on, v.on_value))
+            .map(|v| {
+                format!(
+                    "{} {:.3} s < {} {:.3} s",
+                    v.off, v.off_value, v.on, v.on_value
+                )
+            })
             .collect();
         Self {
             score: DISCARD_OFFSET + NO_IMPACT_VIOLATION + excess,

@@ -129,10 +129,7 @@ impl SwingProblem {
         let mut file = self.template.clone();
         file.description = description.into();
         for (b, &value) in file.variables.iter_mut().zip(x) {
-            *b = Bounded {
-                value,
-                ..b.clone()
-            };
+            *b = Bounded { value, ..b.clone() };
         }
         Ok(file)
     }
@@ -144,5 +141,43 @@ impl SwingProblem {
             .iter()
             .map(|v| (v.lower + uniform() * (v.upper - v.lower)).clamp(v.lower, v.upper))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::golf::swing;
+    use std::path::Path;
+
+    #[test]
+    fn a_point_written_as_a_swing_file_reads_back_to_the_same_bits() {
+        let problem = SwingProblem::new(swing::table1().unwrap());
+        let x: Vec<f64> = problem
+            .variables()
+            .iter()
+            .map(|v| v.lower + (v.upper - v.lower) / 3.0)
+            .collect();
+        let file = problem.swing_at(&x, "a \"quoted\" swing").unwrap();
+        let text = file.to_toml("header line\n\nafter a blank");
+        assert!(
+            text.starts_with("# header line\n#\n# after a blank\n"),
+            "{text}"
+        );
+        let back = SwingFile::parse(Path::new("best.toml"), text).unwrap();
+        assert_eq!(back.description, "a \"quoted\" swing");
+        for ((b, a), v) in back.variables.iter().zip(&x).zip(problem.variables()) {
+            assert_eq!(b.value.to_bits(), a.to_bits());
+            assert_eq!((b.lower, b.upper), (v.lower, v.upper));
+        }
+    }
+
+    #[test]
+    fn bounds_can_only_narrow() {
+        let problem = SwingProblem::new(swing::table1().unwrap());
+        let p = problem.clone().narrowed("W_off_down", 0.9, 1.0).unwrap();
+        assert_eq!(p.bounds()[12], Bound::new(0.9, 1.0));
+        assert!(problem.clone().narrowed("W_off_down", 0.7, 1.0).is_err());
+        assert!(problem.narrowed("W_off_down", 0.95, 0.9).is_err());
     }
 }

@@ -565,7 +565,10 @@ impl SwingFile {
         }
         let quoted = |s: &str| toml::Value::String(s.to_string()).to_string();
         out.push_str(&format!("description = {}\n", quoted(&self.description)));
-        out.push_str(&format!("source = {}\n\n[variables]\n", quoted(&self.source)));
+        out.push_str(&format!(
+            "source = {}\n\n[variables]\n",
+            quoted(&self.source)
+        ));
         for (name, b) in VARIABLE_NAMES.iter().zip(&self.variables) {
             out.push_str(&format!(
                 "{name:<11} = {{ lower = {:?}, upper = {:?}, value = {:?} }}\n",
