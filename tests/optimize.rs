@@ -235,3 +235,63 @@ fn bad_input_exits_2_and_names_it() {
     // An existing log is never overwritten.
     refused(&args(&first, &small), "the file exists");
 }
+
+#[test]
+fn a_time_limit_ends_the_run_with_its_best_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let best = dir.path().join("best.toml");
+    let v = report(&fairway(&args(
+        &dir.path().join("run.jsonl"),
+        &[
+            ("--evals", "100000"),
+            ("--time-limit", "3s"),
+            ("--output", &best.display().to_string()),
+        ],
+    )));
+    assert_eq!(v["stopped_early"], true, "{v}");
+    let n = v["evaluations"].as_u64().unwrap();
+    assert!(n > 0 && n < 100_000, "{n} drives");
+    // Stopped by the limit, the run is over: its best swing is written if it has one.
+    assert_eq!(best.exists(), v["drive"].is_object(), "{v}");
+}
+
+#[test]
+fn ctrl_c_keeps_the_log_writes_no_result_and_the_run_resumes() {
+    use nix::sys::signal::{kill, Signal};
+    use nix::unistd::Pid;
+
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("run.jsonl");
+    let best = dir.path().join("best.toml");
+    let out = best.display().to_string();
+    let a = args(&log, &[("--output", &out)]);
+    let child = Command::new(BIN)
+        .args(&a)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let began = Instant::now();
+    while lines(&log) < 11 {
+        assert!(
+            began.elapsed() < Duration::from_secs(120),
+            "no drives logged"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    kill(Pid::from_raw(child.id() as i32), Signal::SIGINT).unwrap();
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(1), "{err}");
+    assert!(err.contains("continue the run with --resume"), "{err}");
+    assert!(!best.exists(), "an interrupted run wrote its result");
+
+    let mut resume = a.clone();
+    resume.extend(["--resume".to_string(), log.display().to_string()]);
+    let resumed = report(&fairway(&resume));
+    let whole = report(&fairway(&args(&dir.path().join("whole.jsonl"), &[])));
+    assert_eq!(answer(&resumed), answer(&whole));
+    assert!(resumed["reused"].as_u64().unwrap() >= 10);
+    assert!(best.exists());
+}

@@ -68,11 +68,11 @@ pub struct OptimizeArgs {
     /// file's bounds).
     #[arg(long = "bound", value_name = "NAME=LO:HI")]
     bound: Vec<String>,
-    /// Global algorithm: esch, crs2, isres or direct-l.
-    #[arg(long, default_value = "crs2")]
+    /// Global algorithm: esch, crs2, isres or direct-l (docs/optimization.md compares them).
+    #[arg(long, default_value = "esch")]
     global: String,
-    /// Local algorithm: sbplx, nelder-mead or bobyqa.
-    #[arg(long, default_value = "sbplx")]
+    /// Local algorithm: nelder-mead, sbplx or bobyqa (docs/optimization.md compares them).
+    #[arg(long, default_value = "nelder-mead")]
     local: String,
     /// Drives of the whole run: every start's start point, global and local pass.
     #[arg(long, default_value_t = DEFAULT_EVALS)]

@@ -96,6 +96,18 @@ pub enum DriveError {
         /// Its flat name.
         name: String,
     },
+    /// The volumetric impact did not end in a launch within [`volumetric::DURATION_S`]: the
+    /// face never touched the ball, or held it (a glancing or slow strike). The drive counts
+    /// the candidate as one that makes no shot ([`Discard::NoImpact`]).
+    #[error("the ball is not released within {} s of the impact at {impact_s} s ({}; normal force at the end {force_n} N)", volumetric::DURATION_S, if *touched { "the face touched it" } else { "the face never touched it" })]
+    NoRelease {
+        /// The candidate instant, s.
+        impact_s: f64,
+        /// Whether the contact began.
+        touched: bool,
+        /// Normal contact force at the end of the simulated interval, N.
+        force_n: f64,
+    },
     /// A meaningless request.
     #[error("bad drive input: {what}")]
     BadInput {
@@ -132,7 +144,8 @@ pub enum Discard {
         /// The tilt, deg.
         spin_axis_deg: f64,
     },
-    /// The impact could not happen (the face does not approach the ball) or the ball does not
+    /// The impact could not happen (the face does not approach the ball, or the volumetric
+    /// contact does not release the ball: [`DriveError::NoRelease`]) or the ball does not
     /// climb.
     NoImpact {
         /// Why.
@@ -484,7 +497,15 @@ impl Driver {
                 row,
             } => {
                 let placed = add(face.r, scale(BALL_RADIUS_M + volumetric::GAP_M, n));
-                let s = model.strike((self.swing.compiled(), params), (names, row), tc, placed)?;
+                let s =
+                    match model.strike((self.swing.compiled(), params), (names, row), tc, placed) {
+                        Ok(s) => s,
+                        Err(e @ DriveError::NoRelease { .. }) => {
+                            phases.impacts_s += clock.elapsed().as_secs_f64();
+                            return Ok(no_shot(e.to_string()));
+                        }
+                        Err(e) => return Err(e),
+                    };
                 (
                     s.velocity,
                     s.spin,

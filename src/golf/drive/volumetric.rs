@@ -293,11 +293,11 @@ impl ImpactModel {
         let (Some(touch_s), Some(release_s), Some(last)) =
             (event("touch"), event("release"), res.rows.last())
         else {
-            let force = res.rows.last().map_or(f64::NAN, |r| value(r, 9));
-            return Err(DriveError::BadInput {
-                what: format!(
-                    "the ball is not released within {DURATION_S} s of the impact at {tc} s (normal force at the end {force} N)"
-                ),
+            let force_n = res.rows.last().map_or(f64::NAN, |r| value(r, 9));
+            return Err(DriveError::NoRelease {
+                impact_s: tc,
+                touched: event("touch").is_some(),
+                force_n,
             });
         };
         let v = |k: usize| value(last, k);
