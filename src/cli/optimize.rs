@@ -328,7 +328,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
     let deadline = time_limit.map(|s| began + Duration::from_secs_f64(s));
     let progress = Mutex::new(
         Progress::new("optimize", u64::from(a.evals), interrupt::requested)
-            .showing_best(|score| shown_score(score)),
+            .showing_best(shown_score),
     );
     let stop = move || interrupt::requested() || deadline.is_some_and(|d| Instant::now() >= d);
     let observe = |e: &Event| {

@@ -449,6 +449,37 @@ fn bounded(
     })
 }
 
+impl SwingFile {
+    /// The file as TOML in the format of `models/golf/swings/table1.toml` (every variable with
+    /// its bounds and value), which [`SwingFile::parse`] reads back to the same numbers: each
+    /// value is written in Rust's shortest round-trip form. `header` is written first as `#`
+    /// comment lines.
+    pub fn to_toml(&self, header: &str) -> String {
+        let mut out = String::new();
+        for line in header.lines() {
+            out.push_str(if line.is_empty() { "#" } else { "# " });
+            out.push_str(line);
+            out.push('\n');
+        }
+        if !header.is_empty() {
+            out.push('\n');
+        }
+        let quoted = |s: &str| toml::Value::String(s.to_string()).to_string();
+        out.push_str(&format!("description = {}\n", quoted(&self.description)));
+        out.push_str(&format!(
+            "source = {}\n\n[variables]\n",
+            quoted(&self.source)
+        ));
+        for (name, b) in VARIABLE_NAMES.iter().zip(&self.variables) {
+            out.push_str(&format!(
+                "{name:<11} = {{ lower = {:?}, upper = {:?}, value = {:?} }}\n",
+                b.lower, b.upper, b.value
+            ));
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -545,36 +576,5 @@ mod tests {
             .timings(tau)
             .unwrap_err()
             .to_string()
-    }
-}
-
-impl SwingFile {
-    /// The file as TOML in the format of `models/golf/swings/table1.toml` (every variable with
-    /// its bounds and value), which [`SwingFile::parse`] reads back to the same numbers: each
-    /// value is written in Rust's shortest round-trip form. `header` is written first as `#`
-    /// comment lines.
-    pub fn to_toml(&self, header: &str) -> String {
-        let mut out = String::new();
-        for line in header.lines() {
-            out.push_str(if line.is_empty() { "#" } else { "# " });
-            out.push_str(line);
-            out.push('\n');
-        }
-        if !header.is_empty() {
-            out.push('\n');
-        }
-        let quoted = |s: &str| toml::Value::String(s.to_string()).to_string();
-        out.push_str(&format!("description = {}\n", quoted(&self.description)));
-        out.push_str(&format!(
-            "source = {}\n\n[variables]\n",
-            quoted(&self.source)
-        ));
-        for (name, b) in VARIABLE_NAMES.iter().zip(&self.variables) {
-            out.push_str(&format!(
-                "{name:<11} = {{ lower = {:?}, upper = {:?}, value = {:?} }}\n",
-                b.lower, b.upper, b.value
-            ));
-        }
-        out
     }
 }
