@@ -22,6 +22,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use thiserror::Error;
 
+use super::objective::Outcome;
+
 /// Format tag of the header line.
 pub const FORMAT: &str = "fairway-optimize-log-1";
 
@@ -82,20 +84,9 @@ pub struct Record {
     pub pass: String,
     /// The 13 values.
     pub x: Vec<f64>,
-    /// The score (None: the drive failed).
-    pub score: Option<f64>,
-    /// Carry, yd.
-    pub carry_yd: Option<f64>,
-    /// Launch angle, deg.
-    pub launch_deg: Option<f64>,
-    /// Clubhead speed, km/h.
-    pub clubhead_kmh: Option<f64>,
-    /// The discard rule broken, if any.
-    pub discarded: Option<String>,
-    /// The error of a failed drive.
-    pub error: Option<String>,
-    /// Wall time of the drive, s.
-    pub wall_s: f64,
+    /// What the drive came to (its fields are the record's own in the JSON line).
+    #[serde(flatten)]
+    pub outcome: Outcome,
 }
 
 /// A log read back: its header and its records by (start, index).
@@ -261,13 +252,15 @@ mod tests {
             index,
             pass: "global".into(),
             x: vec![x, 0.1 + 0.2],
-            score: Some(-220.06954804796345),
-            carry_yd: Some(220.06954804796345),
-            launch_deg: None,
-            clubhead_kmh: None,
-            discarded: None,
-            error: None,
-            wall_s: 1.0,
+            outcome: Outcome {
+                score: -220.06954804796345,
+                carry_yd: Some(220.06954804796345),
+                launch_deg: None,
+                clubhead_kmh: None,
+                discarded: None,
+                error: None,
+                wall_s: 1.0,
+            },
         }
     }
 
@@ -297,6 +290,20 @@ mod tests {
         drop(log);
         let again = read(&path).unwrap();
         assert_eq!(again.order, vec![(0, 0), (1, 0), (0, 1)]);
+    }
+
+    #[test]
+    fn a_failed_drive_is_logged_with_a_null_score_and_read_back_as_nan() {
+        let mut r = record(0, 3, 0.5);
+        r.outcome = Outcome::failed("the swing did not finish".into(), 2.5);
+        let line = serde_json::to_string(&r).unwrap();
+        assert!(line.contains("\"score\":null"), "{line}");
+        let back: Record = serde_json::from_str(&line).unwrap();
+        assert!(back.outcome.score.is_nan());
+        assert_eq!(
+            back.outcome.error.as_deref(),
+            Some("the swing did not finish")
+        );
     }
 
     #[test]

@@ -297,19 +297,6 @@ pub fn run(
     })
 }
 
-/// The outcome a logged record stands for.
-fn outcome_of(r: &Record) -> Outcome {
-    Outcome {
-        score: r.score.unwrap_or(f64::NAN),
-        carry_yd: r.carry_yd,
-        launch_deg: r.launch_deg,
-        clubhead_kmh: r.clubhead_kmh,
-        discarded: r.discarded.clone(),
-        error: r.error.clone(),
-        wall_s: r.wall_s,
-    }
-}
-
 fn one_start(
     problem: &SwingProblem,
     evaluator: &dyn Evaluate,
@@ -365,7 +352,7 @@ fn one_start(
                     });
                     return f64::NAN;
                 }
-                (outcome_of(r), true)
+                (r.outcome.clone(), true)
             }
             None => (evaluator.evaluate(x), false),
         };
@@ -405,13 +392,7 @@ fn one_start(
                     index: e.index,
                     pass: e.pass.to_string(),
                     x: e.x.to_vec(),
-                    score: outcome.score.is_finite().then_some(outcome.score),
-                    carry_yd: outcome.carry_yd,
-                    launch_deg: outcome.launch_deg,
-                    clubhead_kmh: outcome.clubhead_kmh,
-                    discarded: outcome.discarded.clone(),
-                    error: outcome.error.clone(),
-                    wall_s: outcome.wall_s,
+                    outcome: outcome.clone(),
                 };
                 if let Err(err) = log.append(&record) {
                     *failure.borrow_mut() = Some(err.into());
@@ -453,7 +434,7 @@ pub fn verify_replay(evaluator: &dyn Evaluate, replay: &Replay) -> Result<(), St
         return Ok(());
     };
     let now = evaluator.evaluate(&first.x);
-    let logged = first.score.unwrap_or(f64::NAN);
+    let logged = first.outcome.score;
     if now.score.to_bits() == logged.to_bits() || (now.score.is_nan() && logged.is_nan()) {
         Ok(())
     } else {

@@ -33,7 +33,7 @@
 //! A drive that fails (a simulation that does not finish) is a failed evaluation: the
 //! optimization layer gives the algorithms its failure value instead.
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::golf::drive::{
     window::TEE_MAX_M, Discard, Drive, BALL_RADIUS_M, BODY_CLEARANCE_M, GROUND_TOLERANCE_M,
@@ -51,9 +51,10 @@ pub const NO_IMPACT_VIOLATION: f64 = 10.0;
 pub const ORDER_UNIT_S: f64 = 0.01;
 
 /// What one drive of the optimizer came to: everything the log keeps of it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
-    /// The score the optimizer minimises (NaN: the drive failed).
+    /// The score the optimizer minimises (NaN: the drive failed; `null` in JSON).
+    #[serde(serialize_with = "nan_as_null", deserialize_with = "null_as_nan")]
     pub score: f64,
     /// Carry of the winning candidate, yd (None: no candidate made a shot, or the drive failed).
     pub carry_yd: Option<f64>,
@@ -146,6 +147,19 @@ impl Outcome {
     pub fn is_legal(&self) -> bool {
         self.score.is_finite() && self.discarded.is_none() && self.error.is_none()
     }
+}
+
+/// JSON has no NaN: a failed drive's score is written as `null`.
+fn nan_as_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_some(v)
+    } else {
+        s.serialize_none()
+    }
+}
+
+fn null_as_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// How far a rule is broken, in the rule's unit (module docs).
