@@ -27,8 +27,14 @@ use fairway::golf::drive::volumetric::GAP_M;
 use fairway::golf::drive::{
     state, DriveOptions, Driver, ImpactKind, ImpactModel, BALL_RADIUS_M, SWING_DT, SWING_T_END,
 };
+use fairway::golf::launch::{Air, Launch};
 use fairway::golf::swing::{table1, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
+use fairway::sim::adapter::Adapter;
+use fairway::sim::LinearSolverChoice;
+use fairway_solver::{
+    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, NonlinearSolver, Tolerances,
+};
 
 const BACKENDS: [(&str, Backend); 2] = [
     ("native", Backend::Native),
@@ -165,5 +171,81 @@ fn impact(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, drive, impact);
+/// What creating an integrator costs (context, vectors, linear solver and matrix, integrator
+/// memory, tolerances, Jacobian and root-finding set-up, then freeing it all), built exactly as
+/// `sim::simulate` builds it for the impact model (IDA, `auto` linear solver) and the flight
+/// model (CVODE Adams with the fixed-point corrector): the cost a run pays before its first
+/// step, to set against a whole strike (group `impact`) and a whole flight (`fly` here).
+fn integrator(c: &mut Criterion) {
+    let mut g = c.benchmark_group("integrator");
+    for (name, club) in [("rigid", CLUB_RIGID), ("flexible", CLUB_FLEXIBLE)] {
+        let impact = ImpactModel::new(Some(Path::new(club))).expect("the impact model compiles");
+        let model = impact.compiled();
+        let p = model.evaluator_parameters(&model.default_parameters());
+        let y0 = model.start_values(&model.default_parameters());
+        let yp0 = vec![0.0; y0.len()];
+        let dae = model.dae();
+        let opts = IdaOptions {
+            tol: Tolerances {
+                rtol: 1e-7,
+                atol: Atol::Scalar(1e-10),
+            },
+            linear_solver: LinearSolverChoice::Auto.resolve(dae.n_y(), dae.jacobian_pattern()),
+            max_num_steps: Some(100_000),
+            init_step: Some(1e-7),
+            stop_time: Some(1e-3),
+            root_directions: Some(vec![0; dae.n_roots()]),
+            ..IdaOptions::default()
+        };
+        let diff: Vec<bool> = (0..y0.len()).map(|i| i < model.n_states()).collect();
+        eprintln!(
+            "integrator/create_impact_{name}: {} unknowns, {} roots, {:?}",
+            y0.len(),
+            dae.n_roots(),
+            opts.linear_solver
+        );
+        g.bench_function(format!("create_impact_{name}"), |b| {
+            b.iter(|| {
+                let sys = Adapter::at_start(dae, &p, 0.0, &y0, &yp0);
+                let mut ida = Ida::new(sys, 0.0, &y0, &yp0, &opts).expect("IDA is created");
+                ida.set_differential(&diff).expect("the marks are set");
+                black_box(ida)
+            })
+        });
+    }
+    let d = driver(CLUB_RIGID, Backend::Native);
+    let flight = d.flight_model();
+    let model = flight.compiled();
+    let ode = model.ode().expect("the flight model is an ODE");
+    let p = model.evaluator_parameters(&model.default_parameters());
+    let y0 = model.start_values(&model.default_parameters());
+    let mut opts = CvodeOptions::from_ida(
+        Method::Adams,
+        IdaOptions {
+            tol: Tolerances {
+                rtol: 1e-9,
+                atol: Atol::Scalar(1e-9),
+            },
+            max_num_steps: Some(100_000),
+            stop_time: Some(30.0),
+            root_directions: Some(vec![0; ode.n_roots()]),
+            ..IdaOptions::default()
+        },
+    );
+    opts.nonlinear_solver = NonlinearSolver::FixedPoint { acceleration: 0 };
+    g.bench_function("create_flight", |b| {
+        b.iter(|| {
+            let sys = Adapter::at_start(ode, &p, 0.0, &y0, &[]);
+            black_box(Cvode::new(sys, 0.0, &y0, &opts).expect("CVODE is created"))
+        })
+    });
+    let launch = Launch::from_monitor(67.0, 14f64.to_radians(), 0.0, 260.0, 0.0);
+    let air = Air::default();
+    g.bench_function("fly", |b| {
+        b.iter(|| black_box(d.fly(&launch, &air).expect("the ball flies")))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, drive, impact, integrator);
 criterion_main!(benches);

@@ -125,6 +125,8 @@ pub(crate) mod sealed {
         /// The Anderson depth when the options ask for the fixed-point nonlinear solver (then
         /// no linear solver is made), `None` for Newton.
         fn fixed_point(opts: &Self::Options) -> Result<Option<i32>, crate::SolverError>;
+        /// The linear multistep method (IDA: always BDF).
+        fn method(opts: &Self::Options) -> crate::Method;
 
         /// Classifies a failure code.
         fn kind(code: c_int) -> Kind;

@@ -5,8 +5,13 @@
 //! [`Solver::create`] (context, vectors, linear solver, user data, integrator memory, then
 //! `configure`: error handler, init, tolerances, linear solver, Jacobian, options, roots) →
 //! repeated [`Solver::solve`] (with the family's `reinit` after discontinuities) → `Drop` frees
-//! everything, in the order of the fields.
+//! everything, in the order of the fields. One integrator can serve many problems of the same
+//! system: the family's `reinit_with` restarts it from new initial values with a new set of
+//! options (see [`Solver::accepts`]), reusing every SUNDIALS object, which is what an
+//! application that makes many short runs of one model wants (counted per thread by
+//! [`integrator_counts`]).
 
+use std::cell::Cell;
 use std::fmt;
 use std::marker::PhantomData;
 use std::os::raw::{c_int, c_long};
@@ -18,7 +23,7 @@ use crate::error::SolverError;
 use crate::family::{Family, Mem, Setter};
 use crate::flags::{to_error, FailContext, Kind};
 use crate::linsys::{Fill, FixedPoint, LinearSystem};
-use crate::options::Atol;
+use crate::options::{Atol, CommonOptions, LinearSolver, Method};
 use crate::outcome::{Mode, StepOutcome};
 use crate::stats::{count, Stats};
 use crate::validate::{check_finite, check_len, solution_check, validate_max_step, validate_time};
@@ -72,6 +77,63 @@ pub struct Solver<F: Family> {
     root_info: Vec<c_int>,
     /// Time of the current solution in `y` (and `extra`).
     t: f64,
+    /// What the integrator was built with that options cannot change afterwards.
+    setup: Setup,
+}
+
+/// The parts of a family's options fixed when the integrator is created: the method, the
+/// nonlinear solver and the linear solver (matrix and solver objects of their own kind).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Setup {
+    method: Method,
+    /// The Anderson depth of the fixed-point iteration, `None` for Newton.
+    fixed_point: Option<i32>,
+    /// The Newton iteration's linear solver (`None` with the fixed-point iteration, which has
+    /// none).
+    linear_solver: Option<LinearSolver>,
+}
+
+impl Setup {
+    fn of<F: Family>(opts: &F::Options) -> Result<Self, SolverError> {
+        let fixed_point = F::fixed_point(opts)?;
+        Ok(Setup {
+            method: F::method(opts),
+            fixed_point,
+            linear_solver: fixed_point
+                .is_none()
+                .then_some(F::common(opts).linear_solver),
+        })
+    }
+}
+
+/// How many integrators this thread has created and how many times it has reused one for a new
+/// problem (`reinit_with`), since the thread started: what an application that makes many
+/// short runs can check its reuse with (a restart after an event, the family's `reinit`, is
+/// neither). Per thread, so that concurrent work elsewhere does not disturb a count.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct IntegratorCounts {
+    /// Integrators created ([`Ida::new`](crate::Ida::new), [`Cvode::new`](crate::Cvode::new)).
+    pub created: u64,
+    /// Integrators restarted on a new problem ([`Ida::reinit_with`](crate::Ida::reinit_with),
+    /// [`Cvode::reinit_with`](crate::Cvode::reinit_with)).
+    pub reused: u64,
+}
+
+thread_local! {
+    static COUNTS: Cell<IntegratorCounts> = const { Cell::new(IntegratorCounts { created: 0, reused: 0 }) };
+}
+
+/// The integrators created and reused on the calling thread so far ([`IntegratorCounts`]).
+pub fn integrator_counts() -> IntegratorCounts {
+    COUNTS.with(Cell::get)
+}
+
+fn count_integrator(f: impl FnOnce(&mut IntegratorCounts)) {
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
 }
 
 // SAFETY: all SUNDIALS objects are owned exclusively by this value and SUNDIALS keeps no
@@ -114,6 +176,7 @@ impl<F: Family> Solver<F> {
         } = shape;
         let common = F::common(opts);
         common.validate(n, nroots)?;
+        let setup = Setup::of::<F>(opts)?;
         // Locals are created in the reverse of their drop order so that an early return frees
         // them correctly too.
         let ctx = Context::new()?;
@@ -151,8 +214,10 @@ impl<F: Family> Solver<F> {
             ctx,
             root_info: vec![0; nroots],
             t: t0,
+            setup,
         };
         solver.configure(t0, opts, has_jacobian, nroots)?;
+        count_integrator(|c| c.created += 1);
         Ok(solver)
     }
 
@@ -179,20 +244,7 @@ impl<F: Family> Solver<F> {
         // SAFETY: live memory and user data, see the invariants at the top of `configure`.
         let code = unsafe { (ffi.set_user_data.f)(mem, ud) };
         self.check(ffi.set_user_data.name, code)?;
-        match &opts.tol.atol {
-            Atol::Scalar(a) => {
-                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
-                let code = unsafe { (ffi.ss_tolerances.f)(mem, opts.tol.rtol, *a) };
-                self.check(ffi.ss_tolerances.name, code)?;
-            }
-            Atol::Vector(v) => {
-                // The SV setter copies the vector, so a temporary is enough.
-                let atol = NVec::from_slice(&self.ctx, v)?;
-                // SAFETY: live memory and user data, see the invariants at the top of `configure`.
-                let code = unsafe { (ffi.sv_tolerances.f)(mem, opts.tol.rtol, atol.raw()) };
-                self.check(ffi.sv_tolerances.name, code)?;
-            }
-        }
+        self.set_tolerances(&opts)?;
         if let Some(nls) = &self.fixed_point {
             // SAFETY: live memory and solver, see the invariants at the top of `configure`.
             let code = unsafe { (ffi.set_nonlinear_solver.f)(mem, nls.raw()) };
@@ -209,21 +261,7 @@ impl<F: Family> Solver<F> {
             let code = unsafe { F::set_jac_fn(mem) };
             self.check(F::SET_JAC_FN, code)?;
         }
-        if let Some(h) = opts.max_step {
-            self.set_max_step(h)?;
-        }
-        if let Some(m) = opts.max_num_steps {
-            self.set(ffi.set_max_num_steps, m as c_long)?;
-        }
-        if let Some(q) = opts.max_order {
-            self.set(ffi.set_max_ord, q)?;
-        }
-        if let Some(h) = opts.init_step {
-            self.set(ffi.set_init_step, h)?;
-        }
-        if let Some(ts) = opts.stop_time {
-            self.set_stop_time(ts)?;
-        }
+        self.set_limits(&opts, false)?;
         if nroots > 0 {
             let m = c_int::try_from(nroots)
                 .map_err(|_| SolverError::bad_input(format!("{nroots} root functions")))?;
@@ -231,13 +269,7 @@ impl<F: Family> Solver<F> {
             let code = unsafe { F::root_init(mem, m) };
             self.check(F::ROOT_INIT, code)?;
             if let Some(dirs) = opts.root_directions {
-                // The setter copies the array; the mutable pointer is an API artefact.
-                let mut dirs: Vec<c_int> = dirs.to_vec();
-                let set = ffi.set_root_direction;
-                // SAFETY: live memory and user data, see the invariants at the top of
-                // `configure`; `dirs` holds the nroots entries it reads.
-                let code = unsafe { (set.f)(mem, dirs.as_mut_ptr()) };
-                self.check(set.name, code)?;
+                self.set_root_directions(dirs)?;
             }
             // Roots that are zero at t0 are handled by SUNDIALS; its warning about them is noise.
             let quiet = ffi.set_no_inactive_root_warn;
@@ -245,6 +277,93 @@ impl<F: Family> Solver<F> {
             let code = unsafe { (quiet.f)(mem) };
             self.check(quiet.name, code)?;
         }
+        Ok(())
+    }
+
+    /// Sets the tolerances of `opts` (validated by the caller).
+    fn set_tolerances(&mut self, opts: &CommonOptions<'_>) -> Result<(), SolverError> {
+        let (mem, ffi) = (self.mem(), F::FFI);
+        match &opts.tol.atol {
+            Atol::Scalar(a) => {
+                // SAFETY: live memory; the setter only stores the two values.
+                let code = unsafe { (ffi.ss_tolerances.f)(mem, opts.tol.rtol, *a) };
+                self.check(ffi.ss_tolerances.name, code)
+            }
+            Atol::Vector(v) => {
+                // The SV setter copies the vector, so a temporary is enough.
+                let atol = NVec::from_slice(&self.ctx, v)?;
+                // SAFETY: live memory and a live vector of length n (validated by the caller).
+                let code = unsafe { (ffi.sv_tolerances.f)(mem, opts.tol.rtol, atol.raw()) };
+                self.check(ffi.sv_tolerances.name, code)
+            }
+        }
+    }
+
+    /// Applies the step, order and stop-time settings of `opts` (validated by the caller). With
+    /// `reset`, a setting that is `None` is set back to SUNDIALS' default (what a new
+    /// integrator has), so that a reused integrator runs as a new one would; otherwise it is
+    /// left alone.
+    fn set_limits(&mut self, opts: &CommonOptions<'_>, reset: bool) -> Result<(), SolverError> {
+        let ffi = F::FFI;
+        // SUNDIALS' setters take 0 for "the default" (an unbounded step, 500 steps, an estimated
+        // first step); the largest order is the one the integrator was created with.
+        if let Some(h) = opts.max_step {
+            self.set_max_step(h)?;
+        } else if reset {
+            self.set(ffi.set_max_step, 0.0)?;
+        }
+        if let Some(m) = opts.max_num_steps.or(reset.then_some(0)) {
+            self.set(ffi.set_max_num_steps, m as c_long)?;
+        }
+        if let Some(q) = opts.max_order.or(reset.then_some(opts.max_order_limit)) {
+            self.set(ffi.set_max_ord, q)?;
+        }
+        if let Some(h) = opts.init_step.or(reset.then_some(0.0)) {
+            self.set(ffi.set_init_step, h)?;
+        }
+        match opts.stop_time {
+            Some(ts) => self.set_stop_time(ts)?,
+            None if reset => self.clear_stop_time()?,
+            None => {}
+        }
+        Ok(())
+    }
+
+    /// Whether [`reinit_with`](crate::Ida::reinit_with) can reuse this integrator for a problem
+    /// with options `opts`: the method, the nonlinear solver and the linear solver must be
+    /// those it was created with (every other option can change).
+    pub fn accepts(&self, opts: &F::Options) -> bool {
+        Setup::of::<F>(opts).is_ok_and(|s| s == self.setup)
+    }
+
+    /// Starts a new problem at `t0` from `y0` (the family has validated and stored the rest of
+    /// its initial data): the family's re-initialisation, then every option of `opts` applied
+    /// again, `None` ones back to their defaults, the root directions to `opts`' (or both
+    /// ways). The linear solver is set up afresh at the first step (SUNDIALS initialises it
+    /// again after a re-initialisation; KLU then analyses the pattern anew), so the run is the
+    /// one a new integrator would make.
+    pub(crate) fn reinit_with_options(
+        &mut self,
+        t0: f64,
+        y0: &[f64],
+        opts: &F::Options,
+    ) -> Result<(), SolverError> {
+        let common = F::common(opts);
+        common.validate(self.n(), self.root_info.len())?;
+        if !self.accepts(opts) {
+            return Err(SolverError::bad_input(format!(
+                "reinit_with: the options ask for {:?} but the integrator was created with {:?} \
+                 (create a new one)",
+                Setup::of::<F>(opts)?,
+                self.setup
+            )));
+        }
+        self.reinit_at(t0, y0)?;
+        self.set_tolerances(&common)?;
+        self.set_limits(&common, true)?;
+        let both = vec![0; self.root_info.len()];
+        self.set_root_directions(common.root_directions.unwrap_or(&both))?;
+        count_integrator(|c| c.reused += 1);
         Ok(())
     }
 

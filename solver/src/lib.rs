@@ -66,7 +66,7 @@ pub use dense::DenseMatMut;
 pub use error::{Callback, CallbackError, SolverError};
 pub use family::Family;
 pub use ida::{Ida, IdaFamily};
-pub use integrator::Solver;
+pub use integrator::{integrator_counts, IntegratorCounts, Solver};
 pub use options::{
     Atol, CvodeOptions, IdaOptions, LinearSolver, Method, NonlinearSolver, Tolerances,
 };

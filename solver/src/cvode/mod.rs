@@ -96,6 +96,10 @@ impl<S: OdeSystem> sealed::Api for CvodeFamily<S> {
         o.fixed_point()
     }
 
+    fn method(o: &CvodeOptions) -> Method {
+        o.method
+    }
+
     fn common(o: &CvodeOptions) -> CommonOptions<'_> {
         CommonOptions {
             tol: &o.tol,
@@ -183,6 +187,23 @@ impl<S: OdeSystem> Cvode<S> {
         };
         validate_inputs(shape.n, t0, &[("y0", y0)])?;
         Solver::create(system, shape, t0, y0, opts, |_| Ok(()))
+    }
+
+    /// Starts a new problem of the same system at `t0` from `y0` with options `opts`, reusing
+    /// every SUNDIALS object: afterwards the integrator behaves as `Cvode::new(system, t0, y0,
+    /// opts)` would (options left `None` are SUNDIALS' defaults again, the root directions
+    /// `opts`' or both ways). The method, the nonlinear solver and the linear solver must be
+    /// those it was created with ([`accepts`](Solver::accepts)), else
+    /// [`SolverError::BadInput`]. The system's own state is the caller's to reset, through
+    /// [`system_mut`](Solver::system_mut). Counters restart from zero.
+    pub fn reinit_with(
+        &mut self,
+        t0: f64,
+        y0: &[f64],
+        opts: &CvodeOptions,
+    ) -> Result<(), SolverError> {
+        validate_inputs(self.n(), t0, &[("y0", y0)])?;
+        self.reinit_with_options(t0, y0, opts)
     }
 
     /// Restarts the integration at `t0` from `y0` (e.g. after an event changed the state),

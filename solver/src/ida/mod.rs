@@ -18,7 +18,7 @@ use crate::error::{Callback, SolverError};
 use crate::family::{named, sealed, Family, Ffi, Mem};
 use crate::flags::{ida_flag_name, ida_kind, Kind};
 use crate::integrator::{validate_inputs, Shape, Solver};
-use crate::options::{CommonOptions, IdaOptions};
+use crate::options::{CommonOptions, IdaOptions, Method};
 use crate::system::DaeSystem;
 use crate::validate::{check_len, validate_time};
 
@@ -99,6 +99,10 @@ impl<S: DaeSystem> sealed::Api for IdaFamily<S> {
 
     fn fixed_point(_o: &IdaOptions) -> Result<Option<i32>, SolverError> {
         Ok(None)
+    }
+
+    fn method(_o: &IdaOptions) -> Method {
+        Method::Bdf
     }
 
     fn common(o: &IdaOptions) -> CommonOptions<'_> {
@@ -267,6 +271,26 @@ impl<S: DaeSystem> Ida<S> {
         validate_inputs(self.n(), t0, &[("y0", y0), ("yp0", yp0)])?;
         self.extra_mut().yp.as_mut_slice().copy_from_slice(yp0);
         self.reinit_at(t0, y0)
+    }
+
+    /// Starts a new problem of the same system at `t0` from `y0`, `yp0`, with options `opts`,
+    /// reusing every SUNDIALS object: afterwards the integrator behaves as
+    /// `Ida::new(system, t0, y0, yp0, opts)` would (options left `None` are SUNDIALS' defaults
+    /// again, the root directions `opts`' or both ways), except that the differential marks stay
+    /// (set them again if they change). The linear solver must be the one it was created with
+    /// ([`accepts`](Solver::accepts)), else [`SolverError::BadInput`]. The system's own state (a
+    /// parameter vector, say) is the caller's to reset, through
+    /// [`system_mut`](Solver::system_mut). Counters restart from zero.
+    pub fn reinit_with(
+        &mut self,
+        t0: f64,
+        y0: &[f64],
+        yp0: &[f64],
+        opts: &IdaOptions,
+    ) -> Result<(), SolverError> {
+        validate_inputs(self.n(), t0, &[("y0", y0), ("yp0", yp0)])?;
+        self.extra_mut().yp.as_mut_slice().copy_from_slice(yp0);
+        self.reinit_with_options(t0, y0, opts)
     }
 
     /// The current derivative `y'(t)` (length `n`).
