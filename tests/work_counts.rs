@@ -6,12 +6,19 @@
 //! The counts are exact for this build (SUNDIALS 6.4.1 from Debian, x86_64); they depend on
 //! floating-point rounding only through the step-size controller, so a change of evaluation
 //! order in the compiled tapes may move them by a few steps.
+//!
+//! Also pinned: the integrators a whole drive creates and reuses (`sim::Session`).
 
 use std::path::Path;
 
 use fairway::format::Loader;
+use fairway::golf::drive::{DriveOptions, Driver, ImpactKind, DEFAULT_CANDIDATES};
+use fairway::golf::swing::{table1, SwingModel, CLUB_RIGID};
+use fairway::golf::{AeroModel, FlightModel};
 use fairway::pipeline::compile_file;
-use fairway::sim::{simulate, LinearSolverChoice, OutputTimes, SimOptions, SolverChoice};
+use fairway::sim::{
+    integrator_counts, simulate, LinearSolverChoice, OutputTimes, SimOptions, SolverChoice,
+};
 
 #[path = "common/ladder.rs"]
 mod ladder;
@@ -137,4 +144,41 @@ fn rc_ladder_through_cvode_bdf_dense_and_sparse() {
     };
     assert_eq!(run(LinearSolverChoice::Dense), (198, 228, 4, 2, 0));
     assert_eq!(run(LinearSolverChoice::Sparse), (198, 228, 4, 2, 0));
+}
+
+#[test]
+fn a_drive_creates_one_integrator_per_model_and_reuses_it_for_every_candidate() {
+    // The Table-1 drive with the rigid club (the quick one), 16 candidates, counted on this
+    // thread (integrator_counts). Each candidate is struck (the volumetric impact) and every
+    // one that launches upward is flown; before the sessions of golf::drive a drive created
+    // 1 + 16 + (flights) integrators and reused none.
+    let club = Path::new(CLUB_RIGID);
+    let driver = Driver::new(
+        SwingModel::new(None, Some(club)).expect("the golfer compiles"),
+        FlightModel::new(AeroModel::Calibrated).expect("the flight model compiles"),
+    )
+    .with_volumetric_club(Some(club));
+    let file = table1().expect("the built-in swing file reads");
+    for impact in [ImpactKind::Volumetric, ImpactKind::Momentum] {
+        let opts = DriveOptions {
+            impact,
+            ..DriveOptions::default()
+        };
+        let before = integrator_counts();
+        let d = driver
+            .drive(&file, &driver.swing_model().params(), &opts)
+            .expect("the drive runs");
+        let after = integrator_counts();
+        let struck = d.candidates.len() as u64;
+        let flown = d.candidates.iter().filter(|c| c.shot.is_some()).count() as u64;
+        assert_eq!(struck, DEFAULT_CANDIDATES as u64);
+        assert!(flown > 1, "{impact:?}: {flown} flights");
+        let (created, reused) = (after.created - before.created, after.reused - before.reused);
+        match impact {
+            // The swing, the impacts' and the flights' integrators.
+            ImpactKind::Volumetric => assert_eq!((created, reused), (3, struck - 1 + flown - 1)),
+            // The momentum impact is a formula: the swing's and the flights'.
+            ImpactKind::Momentum => assert_eq!((created, reused), (2, flown - 1)),
+        }
+    }
 }

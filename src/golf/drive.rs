@@ -20,7 +20,7 @@ pub mod window;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::golf::flight::{FlightError, FlightModel, FlightResult};
+use crate::golf::flight::{FlightError, FlightModel, FlightResult, FlightSession};
 use crate::golf::impact::linalg::{add, scale, M3, V3};
 use crate::golf::impact::{momentum_impact, Body, ImpactError};
 use crate::golf::launch::{Air, Launch};
@@ -30,7 +30,7 @@ use crate::sim::ParamSet;
 pub use angles::{launch_numbers, LaunchNumbers};
 pub use ground::{GROUND_TOLERANCE_M, LIFT_OFF_M};
 pub use state::Face;
-pub use volumetric::ImpactModel;
+pub use volumetric::{ImpactModel, ImpactSession};
 
 /// How the ball and the face meet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -399,22 +399,36 @@ impl Driver {
                 phases,
             });
         }
+        // One integrator for every candidate's impact and one for every flight (`sim::Session`):
+        // the candidates are short runs of the same two models.
+        let mut flights = self.flight.session();
+        let mut impacts = match opts.impact {
+            ImpactKind::Momentum => None,
+            ImpactKind::Volumetric => {
+                // Compiled on the first drive that strikes a ball (there is a candidate).
+                let clock = std::time::Instant::now();
+                let model = self.impact_model()?;
+                phases.impacts_s += clock.elapsed().as_secs_f64();
+                Some(model.session())
+            }
+        };
         let mut candidates = Vec::new();
         for tc in window::spread(&iv, opts.candidates) {
             let row = state::row_at(res, tc);
             let face = face_at(&row);
             let ground = ground::deepest_touch(t, &gap, clearance, tc)
                 .map(|(depth_m, time_s)| Discard::GroundContact { depth_m, time_s });
-            let strike = match opts.impact {
-                ImpactKind::Momentum => Strike::Momentum(&head),
-                ImpactKind::Volumetric => Strike::Volumetric {
-                    model: self.impact_model()?,
+            let strike = match &mut impacts {
+                None => Strike::Momentum(&head),
+                Some(session) => Strike::Volumetric {
+                    session,
                     params: &p,
                     names: &res.names,
                     row: &row,
                 },
             };
-            candidates.push(self.candidate(tc, &face, strike, ground, &opts.air, &mut phases)?);
+            let sessions = (strike, &mut flights);
+            candidates.push(self.candidate(tc, &face, sessions, ground, &opts.air, &mut phases)?);
         }
         let carry = |c: &Candidate| c.shot.as_ref().map_or(f64::NEG_INFINITY, |s| s.carry_m);
         let longest = |ok: &dyn Fn(&Candidate) -> bool| {
@@ -441,7 +455,7 @@ impl Driver {
         &self,
         tc: f64,
         face: &Face,
-        strike: Strike<'_>,
+        (strike, flights): (Strike<'_, '_>, &mut FlightSession<'_>),
         ground: Option<Discard>,
         air: &Air,
         phases: &mut Phases,
@@ -491,14 +505,15 @@ impl Driver {
                 }
             }
             Strike::Volumetric {
-                model,
+                session,
                 params,
                 names,
                 row,
             } => {
                 let placed = add(face.r, scale(BALL_RADIUS_M + volumetric::GAP_M, n));
                 let s =
-                    match model.strike((self.swing.compiled(), params), (names, row), tc, placed) {
+                    match session.strike((self.swing.compiled(), params), (names, row), tc, placed)
+                    {
                         Ok(s) => s,
                         Err(e @ DriveError::NoRelease { .. }) => {
                             phases.impacts_s += clock.elapsed().as_secs_f64();
@@ -526,7 +541,7 @@ impl Driver {
             )));
         }
         let clock = std::time::Instant::now();
-        let flight = self.fly(&launch, air)?;
+        let flight = self.fly_in(flights, &launch, air)?;
         phases.flights_s += clock.elapsed().as_secs_f64();
         let shot = shot(face, &launch, &flight, contact);
         let broken: Vec<Discard> = [
@@ -550,6 +565,17 @@ impl Driver {
 
     /// Flies `launch` to the ground: landing when the ball centre comes down to one radius.
     pub fn fly(&self, launch: &Launch, air: &Air) -> Result<FlightResult, DriveError> {
+        self.fly_in(&mut self.flight.session(), launch, air)
+    }
+
+    /// [`fly`](Self::fly) on the integrator of `flights`, a session of this driver's flight
+    /// model.
+    fn fly_in(
+        &self,
+        flights: &mut FlightSession<'_>,
+        launch: &Launch,
+        air: &Air,
+    ) -> Result<FlightResult, DriveError> {
         let mut set = self.flight.params();
         let z_land = self
             .flight
@@ -559,7 +585,7 @@ impl Driver {
                 name: "z_land".into(),
             })?;
         set.set(z_land, BALL_RADIUS_M).map_err(FlightError::from)?;
-        Ok(self.flight.fly_with(launch, air, &set)?)
+        Ok(flights.fly_with(launch, air, &set)?)
     }
 
     /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).
@@ -626,12 +652,13 @@ impl Driver {
 }
 
 /// How one candidate's ball is struck.
-enum Strike<'a> {
+enum Strike<'a, 's> {
     /// The momentum model with these head properties.
     Momentum(&'a HeadParameters),
-    /// The volumetric contact, from the swing's parameters and its recorded row at the instant.
+    /// The volumetric contact (on the drive's impact session), from the swing's parameters and
+    /// its recorded row at the instant.
     Volumetric {
-        model: &'a ImpactModel,
+        session: &'a mut ImpactSession<'s>,
         params: &'a [f64],
         names: &'a [String],
         row: &'a [f64],

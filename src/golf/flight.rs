@@ -20,7 +20,7 @@ use crate::flatten::Redeclare;
 use crate::model::{Location, Value};
 use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
 use crate::sim::{
-    simulate, CompiledModel, FlatVarId, OutputTimes, ParamId, ParamSet, ParamSetError, SimError,
+    CompiledModel, FlatVarId, OutputTimes, ParamId, ParamSet, ParamSetError, Session, SimError,
     SimOptions, SimResult,
 };
 use crate::units::{quantity_in, Dimension};
@@ -260,8 +260,17 @@ impl FlightModel {
         air: &Air,
         overrides: &ParamSet,
     ) -> Result<FlightResult, FlightError> {
-        let res = self.run(launch, air, overrides, OutputTimes::Times(Vec::new()))?;
-        self.result(launch, &res)
+        self.session().fly_with(launch, air, overrides)
+    }
+
+    /// A session of flights with this model on one integrator, reused from flight to flight
+    /// (`sim::Session`): what a drive uses for its candidates. The same results as
+    /// [`fly_with`](Self::fly_with), to the bit.
+    pub fn session(&self) -> FlightSession<'_> {
+        FlightSession {
+            flight: self,
+            sim: Session::new(&self.model),
+        }
     }
 
     /// With the recorded trajectory (for `--output` and plots), every `dt` seconds plus the
@@ -278,7 +287,9 @@ impl FlightModel {
                 what: format!("output spacing must be positive ({dt} s)"),
             });
         }
-        let res = self.run(launch, air, overrides, OutputTimes::Interval(dt))?;
+        let res = self
+            .session()
+            .run(launch, air, overrides, OutputTimes::Interval(dt))?;
         Ok((self.result(launch, &res)?, res))
     }
 
@@ -286,48 +297,6 @@ impl FlightModel {
     pub fn set_tolerance(&mut self, rtol: f64, atol: f64) {
         self.options.rtol = rtol;
         self.options.atol = atol;
-    }
-
-    fn run(
-        &self,
-        launch: &Launch,
-        air: &Air,
-        overrides: &ParamSet,
-        output: OutputTimes,
-    ) -> Result<SimResult, FlightError> {
-        launch.check()?;
-        air.check()?;
-        let s = &self.inputs;
-        let mut set = self.params();
-        for i in 0..3 {
-            set.set(s.position[i], launch.position[i])?
-                .set(s.velocity[i], launch.velocity[i])?
-                .set(s.spin[i], launch.spin[i])?
-                .set(s.wind[i], air.wind[i])?;
-        }
-        set.set(s.temperature, air.temperature)?
-            .set(s.pressure, air.pressure)?
-            .set(s.humidity, air.humidity)?;
-        if let Some(profile) = &air.log_profile {
-            set.set(s.log_profile, 1.0)?
-                .set(s.h_ref, profile.reference_height)?
-                .set(s.roughness, profile.roughness)?;
-        } else {
-            set.set(s.log_profile, 0.0)?;
-        }
-        set.apply(overrides)?;
-        let p = set.values();
-        let opts = SimOptions {
-            output,
-            ..self.options.clone()
-        };
-        let res = simulate(&self.model, &p, &opts)?;
-        if res.stopped_by.as_deref() != Some("landing") {
-            return Err(FlightError::NoLanding {
-                t_end: self.options.t_end,
-            });
-        }
-        Ok(res)
     }
 
     fn result(&self, launch: &Launch, res: &SimResult) -> Result<FlightResult, FlightError> {
@@ -365,6 +334,75 @@ impl FlightModel {
                 / (2.0 * std::f64::consts::PI),
             landing_position: pos,
         })
+    }
+}
+
+/// Flights of one [`FlightModel`] on one integrator ([`FlightModel::session`]).
+#[derive(Debug)]
+pub struct FlightSession<'a> {
+    flight: &'a FlightModel,
+    sim: Session<'a>,
+}
+
+impl FlightSession<'_> {
+    /// [`FlightModel::fly`] on the session's integrator.
+    pub fn fly(&mut self, launch: &Launch, air: &Air) -> Result<FlightResult, FlightError> {
+        let overrides = self.flight.params();
+        self.fly_with(launch, air, &overrides)
+    }
+
+    /// [`FlightModel::fly_with`] on the session's integrator.
+    pub fn fly_with(
+        &mut self,
+        launch: &Launch,
+        air: &Air,
+        overrides: &ParamSet,
+    ) -> Result<FlightResult, FlightError> {
+        let res = self.run(launch, air, overrides, OutputTimes::Times(Vec::new()))?;
+        self.flight.result(launch, &res)
+    }
+
+    fn run(
+        &mut self,
+        launch: &Launch,
+        air: &Air,
+        overrides: &ParamSet,
+        output: OutputTimes,
+    ) -> Result<SimResult, FlightError> {
+        let flight = self.flight;
+        launch.check()?;
+        air.check()?;
+        let s = &flight.inputs;
+        let mut set = flight.params();
+        for i in 0..3 {
+            set.set(s.position[i], launch.position[i])?
+                .set(s.velocity[i], launch.velocity[i])?
+                .set(s.spin[i], launch.spin[i])?
+                .set(s.wind[i], air.wind[i])?;
+        }
+        set.set(s.temperature, air.temperature)?
+            .set(s.pressure, air.pressure)?
+            .set(s.humidity, air.humidity)?;
+        if let Some(profile) = &air.log_profile {
+            set.set(s.log_profile, 1.0)?
+                .set(s.h_ref, profile.reference_height)?
+                .set(s.roughness, profile.roughness)?;
+        } else {
+            set.set(s.log_profile, 0.0)?;
+        }
+        set.apply(overrides)?;
+        let p = set.values();
+        let opts = SimOptions {
+            output,
+            ..flight.options.clone()
+        };
+        let res = self.sim.simulate(&p, &opts)?;
+        if res.stopped_by.as_deref() != Some("landing") {
+            return Err(FlightError::NoLanding {
+                t_end: flight.options.t_end,
+            });
+        }
+        Ok(res)
     }
 }
 

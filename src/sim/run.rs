@@ -2,11 +2,11 @@
 //! output time, handling events (record, re-initialise, restart, or stop) on the way.
 
 use fairway_solver::{
-    Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, NonlinearSolver, SolverError, StepOutcome,
+    Atol, CvodeOptions, Ida, IdaOptions, Method, NonlinearSolver, SolverError, StepOutcome,
     Tolerances,
 };
 
-use super::adapter::{Adapter, DaeAdapter, Integrator};
+use super::adapter::{DaeAdapter, Integrator};
 use super::error::SimError;
 use super::events::{EventHandler, Flow, LoopError};
 use super::fault;
@@ -14,6 +14,7 @@ use super::model::CompiledModel;
 use super::options::{OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice};
 use super::record::{MemorySink, Recorder, RunSummary, Sink};
 use super::result::SimResult;
+use super::session::{Integrators, Session};
 use crate::eval::Compiled;
 
 /// Simulates `model` with parameter vector `p` (see [`CompiledModel::default_parameters`] and
@@ -23,7 +24,7 @@ pub fn simulate(
     p: &[f64],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    simulate_from(model, p, &[], opts)
+    Session::new(model).simulate(p, opts)
 }
 
 /// Simulates `model` with parameter vector `p`, handing each recorded row to `sink` as the
@@ -34,7 +35,7 @@ pub fn simulate_into(
     opts: &SimOptions,
     sink: &mut dyn Sink,
 ) -> Result<RunSummary, SimError> {
-    simulate_from_into(model, p, &[], opts, sink)
+    Session::new(model).simulate_into(p, opts, sink)
 }
 
 /// Like [`simulate`], but starting from given values of some integrator unknowns: each
@@ -48,9 +49,23 @@ pub fn simulate_from(
     start: &[(String, f64)],
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    let mut sink = MemorySink::default();
-    let run = simulate_from_into(model, p, start, opts, &mut sink)?;
-    Ok(SimResult {
+    Session::new(model).simulate_from(p, start, opts)
+}
+
+/// [`simulate_from`] streaming into `sink` (as [`simulate_into`]).
+pub fn simulate_from_into(
+    model: &CompiledModel,
+    p: &[f64],
+    start: &[(String, f64)],
+    opts: &SimOptions,
+    sink: &mut dyn Sink,
+) -> Result<RunSummary, SimError> {
+    Session::new(model).simulate_from_into(p, start, opts, sink)
+}
+
+/// The rows a [`MemorySink`] kept and the summary of their run, as one result.
+pub(super) fn memory_result(sink: MemorySink, run: RunSummary) -> SimResult {
+    SimResult {
         names: sink.names,
         times: sink.times,
         rows: sink.rows,
@@ -58,12 +73,14 @@ pub fn simulate_from(
         stats: run.stats,
         solver: run.solver,
         stopped_by: run.stopped_by,
-    })
+    }
 }
 
-/// [`simulate_from`] streaming into `sink` (as [`simulate_into`]).
-pub fn simulate_from_into(
-    model: &CompiledModel,
+/// One run of `model` (the body of every `simulate*`), on an integrator of `integrators`: the
+/// one they hold if it can serve the run, else a new one they keep for the next.
+pub(super) fn run<'m>(
+    model: &'m CompiledModel,
+    integrators: &mut Integrators<'m>,
     p: &[f64],
     start: &[(String, f64)],
     opts: &SimOptions,
@@ -100,13 +117,14 @@ pub fn simulate_from_into(
     let run = match choice {
         SolverChoice::Ida | SolverChoice::Auto => {
             let yp0 = vec![0.0; y0.len()];
-            let sys = Adapter::at_start(model.dae(), p, t0, &y0, &yp0);
             let o = integrator_options(model.dae(), opts, tol);
-            let mut ida = Ida::new(sys, t0, &y0, &yp0, &o).map_err(solver_err)?;
-            initialise_ida(model, &mut ida, opts, first_out)
+            let ida = integrators
+                .ida(model.dae(), p, t0, &y0, &yp0, &o)
+                .map_err(solver_err)?;
+            initialise_ida(model, ida, opts, first_out)
                 .map_err(LoopError::Solver)
-                .and_then(|()| run_loop(model, &mut ida, opts, times, &mut rec, "ida"))
-                .map_err(|e| e.into_sim_error(model, &mut ida, opts))
+                .and_then(|()| run_loop(model, ida, opts, times, &mut rec, "ida"))
+                .map_err(|e| e.into_sim_error(model, ida, opts))
         }
         SolverChoice::CvodeBdf | SolverChoice::CvodeAdams => {
             let Some(ode) = model.ode() else {
@@ -117,7 +135,6 @@ pub fn simulate_from_into(
             } else {
                 (Method::Bdf, "cvode-bdf")
             };
-            let sys = Adapter::at_start(ode, p, t0, &y0, &[]);
             let mut o = CvodeOptions::from_ida(method, integrator_options(ode, opts, tol));
             if method == Method::Adams {
                 // Adams is chosen for non-stiff problems, where the corrector converges by plain
@@ -127,9 +144,9 @@ pub fn simulate_from_into(
                     acceleration: ADAMS_ANDERSON_DEPTH,
                 };
             }
-            let mut cv = Cvode::new(sys, t0, &y0, &o).map_err(solver_err)?;
-            run_loop(model, &mut cv, opts, times, &mut rec, name)
-                .map_err(|e| e.into_sim_error(model, &mut cv, opts))
+            let cv = integrators.cvode(ode, p, t0, &y0, &o).map_err(solver_err)?;
+            run_loop(model, cv, opts, times, &mut rec, name)
+                .map_err(|e| e.into_sim_error(model, cv, opts))
         }
     };
     let mut run = run?;
@@ -177,9 +194,8 @@ fn initialise_ida(
     let n_y = ida.y().len();
     let diff: Vec<bool> = (0..n_y).map(|i| i < model.n_states()).collect();
     ida.set_differential(&diff)?;
-    if !opts.algebraic_error_test && model.n_states() < n_y {
-        ida.set_suppress_alg(true)?;
-    }
+    // Set either way: an integrator reused from an earlier run keeps the earlier setting.
+    ida.set_suppress_alg(!opts.algebraic_error_test && model.n_states() < n_y)?;
     traced_calc_ic(ida, first_out)
 }
 

@@ -17,7 +17,7 @@ use std::path::Path;
 use crate::golf::impact::linalg::V3;
 use crate::golf::swing::{club_algebraic_atol, club_options, SwingError};
 use crate::pipeline::{builtin_loader, compile_file_with};
-use crate::sim::{simulate_from, CompiledModel, OutputTimes, SimOptions, SimResult, VarSelection};
+use crate::sim::{CompiledModel, OutputTimes, Session, SimOptions, SimResult, VarSelection};
 
 use super::DriveError;
 
@@ -206,11 +206,55 @@ impl ImpactModel {
         Ok(StartPlan { params, slots })
     }
 
+    /// A session of strikes with this model on one integrator, reused from strike to strike
+    /// (`sim::Session`): what a drive uses for its candidates. The same results as
+    /// [`strike`](Self::strike), to the bit.
+    pub fn session(&self) -> ImpactSession<'_> {
+        ImpactSession {
+            impact: self,
+            sim: Session::new(&self.model),
+        }
+    }
+
     /// Strikes a ball at rest whose centre is at `centre` (already [`GAP_M`] off the face)
     /// at time `tc`, the golfer and club starting from `state` (the swing's recorded row at
-    /// `tc`, columns `names`) with the swing's parameters `swing_params` of `swing_model`.
+    /// `tc`, columns `names`) with the swing's parameters `swing_params` of `swing_model`
+    /// (on an integrator of its own; [`ImpactSession::strike`] reuses one).
     pub fn strike(
         &self,
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
+        tc: f64,
+        centre: V3,
+    ) -> Result<Strike, DriveError> {
+        self.session().strike(swing, state, tc, centre)
+    }
+
+    /// [`strike`](Self::strike), also recording every variable every `dt` from the placement
+    /// to the release (and before and after each event): the contact's history, for checks.
+    pub fn strike_recorded(
+        &self,
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
+        tc: f64,
+        centre: V3,
+        dt: f64,
+    ) -> Result<(Strike, SimResult), DriveError> {
+        self.session().strike_recorded(swing, state, tc, centre, dt)
+    }
+}
+
+/// Strikes of one [`ImpactModel`] on one integrator ([`ImpactModel::session`]).
+#[derive(Debug)]
+pub struct ImpactSession<'a> {
+    impact: &'a ImpactModel,
+    sim: Session<'a>,
+}
+
+impl ImpactSession<'_> {
+    /// [`ImpactModel::strike`] on the session's integrator.
+    pub fn strike(
+        &mut self,
         swing: (&CompiledModel, &[f64]),
         state: (&[String], &[f64]),
         tc: f64,
@@ -227,15 +271,14 @@ impl ImpactModel {
             })
             .collect();
         let output = OutputTimes::Times(times);
-        let vars = VarSelection::Ids(self.vars.clone());
+        let vars = VarSelection::Ids(self.impact.vars.clone());
         let (strike, _) = self.run(swing, state, (tc, centre), output, vars)?;
         Ok(strike)
     }
 
-    /// [`strike`](Self::strike), also recording every variable every `dt` from the placement
-    /// to the release (and before and after each event): the contact's history, for checks.
+    /// [`ImpactModel::strike_recorded`] on the session's integrator.
     pub fn strike_recorded(
-        &self,
+        &mut self,
         swing: (&CompiledModel, &[f64]),
         state: (&[String], &[f64]),
         tc: f64,
@@ -247,21 +290,22 @@ impl ImpactModel {
     }
 
     fn run(
-        &self,
+        &mut self,
         (swing_model, swing_params): (&CompiledModel, &[f64]),
         (names, state): (&[String], &[f64]),
         (tc, centre): (f64, V3),
         output: OutputTimes,
         vars: VarSelection,
     ) -> Result<(Strike, SimResult), DriveError> {
-        let plan = match self.plan.get() {
+        let impact = self.impact;
+        let plan = match impact.plan.get() {
             Some(plan) => plan,
             None => {
-                let plan = self.start_plan(swing_model, names)?;
-                self.plan.get_or_init(|| plan)
+                let plan = impact.start_plan(swing_model, names)?;
+                impact.plan.get_or_init(|| plan)
             }
         };
-        let mut set = self.model.param_set();
+        let mut set = impact.model.param_set();
         for &(j, k) in &plan.params {
             set.set(k, swing_params[j]).map_err(SwingError::from)?;
         }
@@ -279,14 +323,17 @@ impl ImpactModel {
             t_end: tc + DURATION_S,
             rtol: RTOL,
             atol: ATOL,
-            atol_of: self.atol_of.clone(),
+            atol_of: impact.atol_of.clone(),
             initial_step: Some(INITIAL_STEP_S),
             output,
             algebraic_error_test: false,
             vars,
             ..SimOptions::default()
         };
-        let res = simulate_from(&self.model, &p, &start, &opts).map_err(SwingError::from)?;
+        let res = self
+            .sim
+            .simulate_from(&p, &start, &opts)
+            .map_err(SwingError::from)?;
         let col = VARS.map(|n| res.column(n));
         let event = |name: &str| res.events.iter().find(|e| e.name == name).map(|e| e.t);
         let value = |row: &[f64], k: usize| col[k].map_or(f64::NAN, |j| row[j]);
