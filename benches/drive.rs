@@ -15,8 +15,10 @@
 //! untimed drive and criterion's warm-up).
 //!
 //! Group `impact`: one volumetric strike from each club's Table-1 swing at its lowest point,
-//! through
-//! `ImpactModel::strike` after the swing has been simulated once outside the loop.
+//! through `ImpactModel::strike` after the swing has been simulated once outside the loop.
+//!
+//! Group `integrator`: what creating the impact's and the flight's integrators costs, against
+//! re-initialising one (`sim::Session`) and against a whole flight.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -30,7 +32,7 @@ use fairway::golf::drive::{
 use fairway::golf::launch::{Air, Launch};
 use fairway::golf::swing::{table1, SwingModel, CLUB_FLEXIBLE, CLUB_RIGID};
 use fairway::golf::{AeroModel, FlightModel};
-use fairway::sim::adapter::Adapter;
+use fairway::sim::adapter::{Adapter, Inputs};
 use fairway::sim::LinearSolverChoice;
 use fairway_solver::{
     Atol, Cvode, CvodeOptions, Ida, IdaOptions, Method, NonlinearSolver, Tolerances,
@@ -175,7 +177,9 @@ fn impact(c: &mut Criterion) {
 /// memory, tolerances, Jacobian and root-finding set-up, then freeing it all), built exactly as
 /// `sim::simulate` builds it for the impact model (IDA, `auto` linear solver) and the flight
 /// model (CVODE Adams with the fixed-point corrector): the cost a run pays before its first
-/// step, to set against a whole strike (group `impact`) and a whole flight (`fly` here).
+/// step, to set against a whole strike (group `impact`) and a whole flight (`fly` here); and
+/// what re-initialising one for the next run costs instead (`reinit_*`, what `sim::Session`
+/// does), and a flight on a session (`fly_session`).
 fn integrator(c: &mut Criterion) {
     let mut g = c.benchmark_group("integrator");
     for (name, club) in [("rigid", CLUB_RIGID), ("flexible", CLUB_FLEXIBLE)] {
@@ -212,6 +216,18 @@ fn integrator(c: &mut Criterion) {
                 black_box(ida)
             })
         });
+        // What a `sim::Session` pays instead from its second run on: fresh inputs for the
+        // adapter, the re-initialisation with every option, the differential marks.
+        let sys = Adapter::at_start(dae, &p, 0.0, &y0, &yp0);
+        let mut ida = Ida::new(sys, 0.0, &y0, &yp0, &opts).expect("IDA is created");
+        g.bench_function(format!("reinit_impact_{name}"), |b| {
+            b.iter(|| {
+                ida.system_mut().inputs = Inputs::at_start(dae, &p, 0.0, &y0, &yp0);
+                ida.reinit_with(0.0, &y0, &yp0, &opts)
+                    .expect("IDA is re-initialised");
+                ida.set_differential(&diff).expect("the marks are set");
+            })
+        });
     }
     let d = driver(CLUB_RIGID, Backend::Native);
     let flight = d.flight_model();
@@ -239,10 +255,24 @@ fn integrator(c: &mut Criterion) {
             black_box(Cvode::new(sys, 0.0, &y0, &opts).expect("CVODE is created"))
         })
     });
+    let sys = Adapter::at_start(ode, &p, 0.0, &y0, &[]);
+    let mut cv = Cvode::new(sys, 0.0, &y0, &opts).expect("CVODE is created");
+    g.bench_function("reinit_flight", |b| {
+        b.iter(|| {
+            cv.system_mut().inputs = Inputs::at_start(ode, &p, 0.0, &y0, &[]);
+            cv.reinit_with(0.0, &y0, &opts)
+                .expect("CVODE is re-initialised");
+        })
+    });
+    // A whole flight on an integrator of its own (FlightModel::fly) and on a session's.
     let launch = Launch::from_monitor(67.0, 14f64.to_radians(), 0.0, 260.0, 0.0);
     let air = Air::default();
     g.bench_function("fly", |b| {
-        b.iter(|| black_box(d.fly(&launch, &air).expect("the ball flies")))
+        b.iter(|| black_box(flight.fly(&launch, &air).expect("the ball flies")))
+    });
+    let mut session = flight.session();
+    g.bench_function("fly_session", |b| {
+        b.iter(|| black_box(session.fly(&launch, &air).expect("the ball flies")))
     });
     g.finish();
 }

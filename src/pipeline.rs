@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use crate::eval::EvalError;
+use crate::eval::{default_backend, Backend, EvalError};
 use crate::flatten::{flatten_with, FlattenError, Redeclare};
 use crate::format::{FormatError, Loader, ModelFile};
 use crate::model::Location;
@@ -49,6 +49,10 @@ pub struct CompileOptions {
     /// Structural reduction options (default: the file's `[simulation] solve_explicit`, on
     /// when the file does not say).
     pub reduce: Option<ReduceOptions>,
+    /// Which code evaluates the compiled model (default: the process default,
+    /// [`eval::default_backend`](crate::eval::default_backend), when the model is compiled):
+    /// one process can hold models compiled to machine code and models run by the interpreter.
+    pub backend: Option<Backend>,
 }
 
 impl CompileOptions {
@@ -100,7 +104,8 @@ pub fn compile_file_with(
     opts: &CompileOptions,
 ) -> Result<(ModelFile, CompiledModel), Error> {
     let (file, reduced) = reduce_file_with(loader, path, opts)?;
-    Ok((file, CompiledModel::compile(reduced)?))
+    let backend = opts.backend.unwrap_or_else(default_backend);
+    Ok((file, CompiledModel::compile_with_backend(reduced, backend)?))
 }
 
 /// Reads `path` and reduces its model (`root` overrides the file's `model` key).

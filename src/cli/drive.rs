@@ -16,6 +16,7 @@ use serde_json::{json, Value};
 
 use super::output::{CsvSink, Output};
 use super::simulate::overrides;
+use super::validate;
 use super::{emit, outln, Failure};
 
 /// Spacing of the flight CSV, s (as `fairway flight --output`).
@@ -64,6 +65,10 @@ pub struct DriveArgs {
     /// timings).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Linear solver of the integrator's Newton iteration: auto (from the Jacobian's size and
+    /// structure), dense, band, sparse (KLU); for the swing and the volumetric impacts.
+    #[arg(long)]
+    linear_solver: Option<String>,
     /// Number of candidate impact instants spread over the window a teed ball can be in.
     #[arg(long, default_value_t = DEFAULT_CANDIDATES)]
     candidates: usize,
@@ -104,6 +109,7 @@ pub fn run(a: &DriveArgs) -> Result<(), Failure> {
     if a.candidates == 0 {
         return Err(usage("--candidates: at least 1".into()));
     }
+    let linear_solver = validate::linear_solver(a.linear_solver.as_deref())?;
     let file = match &a.swing {
         Some(p) => SwingFile::read(p)?,
         None => swing::table1()?,
@@ -114,6 +120,9 @@ pub fn run(a: &DriveArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| PathBuf::from(CLUB_FLEXIBLE));
     let model = SwingModel::new(a.golfer.as_deref(), Some(&club))?;
     let mut driver = Driver::new(model, FlightModel::new(aero)?);
+    if let Some(choice) = linear_solver {
+        driver.set_linear_solver(choice);
+    }
     if impact == ImpactKind::Volumetric {
         driver = driver.with_volumetric_club(Some(&club));
     }

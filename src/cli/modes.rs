@@ -29,6 +29,11 @@ pub struct ModesArgs {
     /// at the start, after consistent initialisation). Tolerances: the file's `[simulation]`.
     #[arg(long, allow_negative_numbers = true)]
     at: Option<String>,
+    /// Linear solver of the integrator's Newton iteration: auto (from the Jacobian's size and
+    /// structure), dense, band, sparse (KLU); for the simulation of `--at` (the
+    /// linearization itself is dense).
+    #[arg(long)]
+    linear_solver: Option<String>,
     /// Set a parameter: `--set k=100N/m` (repeatable; dependent parameters follow).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
@@ -40,6 +45,8 @@ pub struct ModesArgs {
 /// The start time and, for `--at`, the simulation settings, from the file's `[simulation]`
 /// section and the command line (each value checked where it was written).
 fn settings(a: &ModesArgs, d: &SimulationDefaults) -> Result<(f64, Option<SimOptions>), Failure> {
+    // Checked before anything else, with or without `--at`.
+    let linear_solver = validate::linear_solver(a.linear_solver.as_deref())?;
     let time = Dimension::TIME;
     let mut o = SimOptions::default();
     let mut start = None;
@@ -66,6 +73,9 @@ fn settings(a: &ModesArgs, d: &SimulationDefaults) -> Result<(f64, Option<SimOpt
     }
     if let Some(r) = &d.atol {
         o.atol = ATOL.check(r.value, Origin::File("atol", &r.loc))?;
+    }
+    if let Some(choice) = linear_solver {
+        o.linear_solver = choice;
     }
     Ok((o.t_start, Some(o)))
 }

@@ -7,8 +7,8 @@ use clap::Args;
 use fairway::format::SimulationDefaults;
 use fairway::pipeline::{compile_file_with, CompileOptions};
 use fairway::sim::{
-    simulate_into, CompiledModel, Discard, LinearSolverChoice, OutputTimes, ParamSet, RunSummary,
-    SimOptions, SolverChoice, VarSelection,
+    simulate_into, CompiledModel, Discard, OutputTimes, ParamSet, RunSummary, SimOptions,
+    SolverChoice, VarSelection,
 };
 use fairway::units::Dimension;
 
@@ -181,12 +181,8 @@ fn options(a: &SimulateArgs, d: &SimulationDefaults) -> Result<SimOptions, Failu
             ))
         })?;
     }
-    if let Some(s) = &a.linear_solver {
-        o.linear_solver = LinearSolverChoice::parse(s).ok_or_else(|| {
-            usage(anyhow!(
-                "--linear-solver: unknown linear solver `{s}` (auto, dense, band, sparse)"
-            ))
-        })?;
+    if let Some(choice) = validate::linear_solver(a.linear_solver.as_deref())? {
+        o.linear_solver = choice;
     }
     Ok(o)
 }

@@ -38,6 +38,10 @@ pub struct SwingArgs {
     /// impact at 0.968 s.
     #[arg(long, default_value = "1.1 s")]
     t_end: String,
+    /// Linear solver of the integrator's Newton iteration: auto (from the Jacobian's size and
+    /// structure), dense, band, sparse (KLU).
+    #[arg(long)]
+    linear_solver: Option<String>,
     /// Set a golfer parameter: `--set H=1.9m`, `--set Tm_wrist=45N*m` (repeatable; applied
     /// after the swing file's timings; dependent parameters follow).
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -66,7 +70,11 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
     // The metrics keep six series in memory whether or not a file is written.
     let rows = SwingModel::output_rows(t_end, INTERVAL)?;
     a.record.check_rows(rows, "--t-end (one row per ms)")?;
-    let model = SwingModel::new(a.golfer.as_deref(), a.club.as_deref())?;
+    let linear_solver = validate::linear_solver(a.linear_solver.as_deref())?;
+    let mut model = SwingModel::new(a.golfer.as_deref(), a.club.as_deref())?;
+    if let Some(choice) = linear_solver {
+        model.set_linear_solver(choice);
+    }
     let extra = overrides(model.compiled(), &a.set)?;
     let limits = (a.record.max_output_rows, a.record.allow_nonfinite);
     let (s, to_stdout) = match &a.output {

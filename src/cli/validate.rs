@@ -9,6 +9,7 @@ use anyhow::anyhow;
 use fairway::flatten::FlattenError;
 use fairway::model::{Located, Location, Value};
 use fairway::pipeline;
+use fairway::sim::LinearSolverChoice;
 use fairway::units::{quantity_in, Dimension};
 
 use super::Failure;
@@ -418,4 +419,17 @@ mod tests {
         assert_eq!(code, 2);
         assert!(text.starts_with("--evals and --global-evals:"), "{text}");
     }
+}
+
+/// The `--linear-solver` value of `simulate`, `swing`, `drive` and `modes` (`None`: not given);
+/// an unknown name is a usage error naming the choices.
+pub fn linear_solver(arg: Option<&str>) -> Result<Option<LinearSolverChoice>, Failure> {
+    arg.map(|s| {
+        LinearSolverChoice::parse(s).ok_or_else(|| {
+            Failure::Usage(anyhow!(
+                "--linear-solver: unknown linear solver `{s}` (auto, dense, band, sparse)"
+            ))
+        })
+    })
+    .transpose()
 }

@@ -25,7 +25,7 @@ use crate::golf::impact::linalg::{add, scale, M3, V3};
 use crate::golf::impact::{momentum_impact, Body, ImpactError};
 use crate::golf::launch::{Air, Launch};
 use crate::golf::swing::{Swing, SwingError, SwingFile, SwingModel};
-use crate::sim::ParamSet;
+use crate::sim::{LinearSolverChoice, ParamSet};
 
 pub use angles::{launch_numbers, LaunchNumbers};
 pub use ground::{GROUND_TOLERANCE_M, LIFT_OFF_M};
@@ -321,7 +321,7 @@ impl Driver {
 
     /// Adds the volumetric impact model with club file `club` (None: the rigid club), compiled
     /// only when a drive first strikes a ball with it (a swing without candidates never needs
-    /// it).
+    /// it), with the golfer's backend and linear solver.
     pub fn with_volumetric_club(mut self, club: Option<&std::path::Path>) -> Self {
         self.impact_club = Some(club.map(std::path::Path::to_path_buf));
         self
@@ -337,8 +337,21 @@ impl Driver {
             .ok_or_else(|| DriveError::BadInput {
                 what: "the volumetric impact needs Driver::with_volumetric".into(),
             })?;
-        let m = ImpactModel::new(club.as_deref())?;
+        let path = std::path::Path::new(volumetric::IMPACT_MODEL);
+        let backend = self.swing.compiled().dae().backend();
+        let mut m = ImpactModel::from_file_with_backend(path, club.as_deref(), backend)?;
+        m.set_linear_solver(self.swing.linear_solver());
         Ok(self.impact.get_or_init(|| m))
+    }
+
+    /// Sets the linear solver of the integrator's Newton iteration for the swings and the
+    /// volumetric impacts from now on (`fairway drive --linear-solver`; the flights use the
+    /// fixed-point iteration of CVODE Adams, which has none).
+    pub fn set_linear_solver(&mut self, choice: LinearSolverChoice) {
+        self.swing.set_linear_solver(choice);
+        if let Some(m) = self.impact.get_mut() {
+            m.set_linear_solver(choice);
+        }
     }
 
     /// The golfer model.

@@ -16,6 +16,7 @@ use std::path::Path;
 use thiserror::Error;
 
 pub use super::launch::{Air, Launch, LogProfile};
+use crate::eval::{default_backend, Backend};
 use crate::flatten::Redeclare;
 use crate::model::{Location, Value};
 use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
@@ -161,9 +162,16 @@ pub struct FlightModel {
 }
 
 impl FlightModel {
-    /// Compiles the built-in flight model with `aero` as the ball's coefficient model.
+    /// Compiles the built-in flight model with `aero` as the ball's coefficient model, evaluated
+    /// by the process default backend ([`default_backend`](crate::eval::default_backend)).
     pub fn new(aero: AeroModel) -> Result<Self, FlightError> {
+        Self::with_backend(aero, default_backend())
+    }
+
+    /// [`new`](Self::new), the model evaluated by `backend`.
+    pub fn with_backend(aero: AeroModel, backend: Backend) -> Result<Self, FlightError> {
         let opts = CompileOptions {
+            backend: Some(backend),
             redeclare: vec![Redeclare {
                 path: "ball".into(),
                 type_name: aero.type_name().into(),

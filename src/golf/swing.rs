@@ -20,12 +20,13 @@ pub use file::{
 };
 pub use metrics::{analyse, Deflection, MetricsError, ShaftMetrics, SwingMetrics, SwingSeries};
 
+use crate::eval::{default_backend, Backend};
 use crate::flatten::Redeclare;
 use crate::model::Location;
 use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
 use crate::sim::{
-    simulate, simulate_into, CompiledModel, FlatVarId, OutputTimes, ParamSet, ParamSetError,
-    RecordError, RunSummary, SimError, SimOptions, SimResult, Sink, VarSelection,
+    simulate, simulate_into, CompiledModel, FlatVarId, LinearSolverChoice, OutputTimes, ParamSet,
+    ParamSetError, RecordError, RunSummary, SimError, SimOptions, SimResult, Sink, VarSelection,
 };
 
 /// Path under which the golfer model is built in (`pipeline::GOLFER`).
@@ -258,6 +259,8 @@ pub struct SwingModel {
     tau_deact: f64,
     /// Absolute tolerances of the club's algebraic unknowns ([`CLUB_ALGEBRAIC_ATOL`]).
     atol_of: Vec<(String, f64)>,
+    /// The Newton iteration's linear solver ([`set_linear_solver`](Self::set_linear_solver)).
+    linear_solver: LinearSolverChoice,
 }
 
 impl SwingModel {
@@ -275,10 +278,24 @@ impl SwingModel {
     /// `club` (default: the golfer file's own `club`, the rigid club). A club file must define
     /// its club component as its `model` (or as its only component); it replaces the golfer's
     /// `club` instance and must have the club interface of models/golf/club_rigid.toml.
+    /// The model is evaluated by the process default backend
+    /// ([`default_backend`](crate::eval::default_backend)).
     pub fn new(golfer: Option<&Path>, club: Option<&Path>) -> Result<Self, SwingError> {
+        Self::with_backend(golfer, club, default_backend())
+    }
+
+    /// [`new`](Self::new), the model evaluated by `backend`.
+    pub fn with_backend(
+        golfer: Option<&Path>,
+        club: Option<&Path>,
+        backend: Backend,
+    ) -> Result<Self, SwingError> {
         let loader = builtin_loader();
         let golfer_path = golfer.unwrap_or(Path::new(GOLFER_MODEL));
-        let opts = club_options(&loader, club)?;
+        let opts = CompileOptions {
+            backend: Some(backend),
+            ..club_options(&loader, club)?
+        };
         let (_, model) = compile_file_with(&loader, golfer_path, &opts)?;
         let k = model
             .param_id("tau_deact")
@@ -292,6 +309,7 @@ impl SwingModel {
             model,
             tau_deact,
             atol_of,
+            linear_solver: LinearSolverChoice::Auto,
         };
         for (_, var) in csv_columns() {
             this.var(&var)?;
@@ -305,6 +323,18 @@ impl SwingModel {
     /// The compiled golfer model (parameter and variable names, structure report).
     pub fn compiled(&self) -> &CompiledModel {
         &self.model
+    }
+
+    /// Sets the linear solver of the integrator's Newton iteration for the swings from now on
+    /// (default [`LinearSolverChoice::Auto`]: KLU for the golfer's 26 unknowns and more); the
+    /// choice changes only the round-off of each Newton step.
+    pub fn set_linear_solver(&mut self, choice: LinearSolverChoice) {
+        self.linear_solver = choice;
+    }
+
+    /// The linear solver of the swings ([`set_linear_solver`](Self::set_linear_solver)).
+    pub fn linear_solver(&self) -> LinearSolverChoice {
+        self.linear_solver
     }
 
     /// The deactivation time constant of the golfer model, s (the paper's 40 ms), which
@@ -364,6 +394,7 @@ impl SwingModel {
     ) -> Result<Swing, SwingError> {
         let opts = SimOptions {
             atol_of: self.atol_of.clone(),
+            linear_solver: self.linear_solver,
             ..Self::options(t_end, dt)?
         };
         let timings = swing.timings(self.tau_deact)?;
@@ -441,6 +472,7 @@ impl SwingModel {
             max_rows,
             allow_nonfinite,
             atol_of: self.atol_of.clone(),
+            linear_solver: self.linear_solver,
             ..Self::options(t_end, dt)?
         };
         let timings = swing.timings(self.tau_deact)?;

@@ -145,8 +145,17 @@ pub struct CompiledModel {
 }
 
 impl CompiledModel {
-    /// Compiles the reduced system into evaluators.
-    pub fn compile(mut sys: ReducedSystem) -> Result<Self, EvalError> {
+    /// Compiles the reduced system into evaluators run by the process default backend
+    /// ([`default_backend`](crate::eval::default_backend)).
+    pub fn compile(sys: ReducedSystem) -> Result<Self, EvalError> {
+        Self::compile_with_backend(sys, crate::eval::default_backend())
+    }
+
+    /// Compiles the reduced system into evaluators run by `backend`.
+    pub fn compile_with_backend(
+        mut sys: ReducedSystem,
+        backend: crate::eval::Backend,
+    ) -> Result<Self, EvalError> {
         // The evaluators' parameter vector: the model's parameters, the discrete variables,
         // the pre() values.
         let n_p = sys.params().len() + sys.discrete().len() + sys.pre().len();
@@ -201,7 +210,7 @@ impl CompiledModel {
             placeholder_start = Some(zero);
         }
         let n_y = residuals.len();
-        let dae = CompiledDae::compile_with_events(
+        let dae = CompiledDae::compile_with_backend(
             sys.arena_mut(),
             &DaeSpec {
                 n_y,
@@ -211,9 +220,10 @@ impl CompiledModel {
                 outputs: outputs.clone(),
             },
             &values,
+            backend,
         )?;
         let ode = match rhs {
-            Some(rhs) => Some(CompiledOde::compile_with_events(
+            Some(rhs) => Some(CompiledOde::compile_with_backend(
                 sys.arena_mut(),
                 &OdeSpec {
                     n_y,
@@ -223,6 +233,7 @@ impl CompiledModel {
                     outputs,
                 },
                 &values,
+                backend,
             )?),
             None => None,
         };

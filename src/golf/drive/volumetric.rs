@@ -14,10 +14,13 @@
 
 use std::path::Path;
 
+use crate::eval::{default_backend, Backend};
 use crate::golf::impact::linalg::V3;
 use crate::golf::swing::{club_algebraic_atol, club_options, SwingError};
-use crate::pipeline::{builtin_loader, compile_file_with};
-use crate::sim::{CompiledModel, OutputTimes, Session, SimOptions, SimResult, VarSelection};
+use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
+use crate::sim::{
+    CompiledModel, LinearSolverChoice, OutputTimes, Session, SimOptions, SimResult, VarSelection,
+};
 
 use super::DriveError;
 
@@ -97,6 +100,8 @@ impl Strike {
 pub struct ImpactModel {
     model: CompiledModel,
     atol_of: Vec<(String, f64)>,
+    /// The Newton iteration's linear solver ([`set_linear_solver`](Self::set_linear_solver)).
+    linear_solver: LinearSolverChoice,
     vars: Vec<crate::sim::FlatVarId>,
     /// How the swing's parameters and recorded columns map onto this model, worked out by
     /// name on the first strike (the swing model and its columns are the same for every
@@ -139,10 +144,23 @@ impl ImpactModel {
 
     /// Compiles the impact model of file `path`: one that extends `DriveImpact` (its ball,
     /// contact and `touch` and `release` events), adding what it likes (the contact impulse as
-    /// states, say: tests/models/drive_impact_impulse.toml).
+    /// states, say: tests/models/drive_impact_impulse.toml). Evaluated by the process default
+    /// backend.
     pub fn from_file(path: &Path, club: Option<&Path>) -> Result<Self, DriveError> {
+        Self::from_file_with_backend(path, club, default_backend())
+    }
+
+    /// [`from_file`](Self::from_file), the model evaluated by `backend`.
+    pub fn from_file_with_backend(
+        path: &Path,
+        club: Option<&Path>,
+        backend: Backend,
+    ) -> Result<Self, DriveError> {
         let loader = builtin_loader();
-        let opts = club_options(&loader, club)?;
+        let opts = CompileOptions {
+            backend: Some(backend),
+            ..club_options(&loader, club)?
+        };
         let (_, model) = compile_file_with(&loader, path, &opts).map_err(SwingError::from)?;
         let vars = VARS
             .iter()
@@ -158,6 +176,7 @@ impl ImpactModel {
         Ok(Self {
             model,
             atol_of,
+            linear_solver: LinearSolverChoice::Auto,
             vars,
             plan: std::sync::OnceLock::new(),
         })
@@ -166,6 +185,12 @@ impl ImpactModel {
     /// The compiled model.
     pub fn compiled(&self) -> &CompiledModel {
         &self.model
+    }
+
+    /// Sets the linear solver of the integrator's Newton iteration for the strikes from now on
+    /// (default [`LinearSolverChoice::Auto`]: KLU for the impact model's 45 unknowns and more).
+    pub fn set_linear_solver(&mut self, choice: LinearSolverChoice) {
+        self.linear_solver = choice;
     }
 
     /// Maps the swing's settable parameters and recorded columns onto this model by name.
@@ -325,6 +350,7 @@ impl ImpactSession<'_> {
             atol: ATOL,
             atol_of: impact.atol_of.clone(),
             initial_step: Some(INITIAL_STEP_S),
+            linear_solver: impact.linear_solver,
             output,
             algebraic_error_test: false,
             vars,
