@@ -154,11 +154,9 @@ fn ida_opts(linear_solver: LinearSolver, second: bool) -> IdaOptions {
 fn run_ida(ida: &mut Ida<Robertson>, outs: &[f64]) -> Run {
     let mut points = Vec::new();
     for &t in outs {
-        loop {
-            match ida.solve(t, Mode::Normal).expect("IDA solves") {
-                StepOutcome::Root { t: tr, .. } => points.push(bits(tr, ida.y(), ida.yp())),
-                _ => break,
-            }
+        while let StepOutcome::Root { t: tr, .. } = ida.solve(t, Mode::Normal).expect("IDA solves")
+        {
+            points.push(bits(tr, ida.y(), ida.yp()));
         }
         points.push(bits(ida.t(), ida.y(), ida.yp()));
     }

@@ -163,7 +163,7 @@ pub struct FlightModel {
 
 impl FlightModel {
     /// Compiles the built-in flight model with `aero` as the ball's coefficient model, evaluated
-    /// by the process default backend ([`default_backend`](crate::eval::default_backend)).
+    /// by the process default backend ([`default_backend`]).
     pub fn new(aero: AeroModel) -> Result<Self, FlightError> {
         Self::with_backend(aero, default_backend())
     }

@@ -279,7 +279,7 @@ impl SwingModel {
     /// its club component as its `model` (or as its only component); it replaces the golfer's
     /// `club` instance and must have the club interface of models/golf/club_rigid.toml.
     /// The model is evaluated by the process default backend
-    /// ([`default_backend`](crate::eval::default_backend)).
+    /// ([`default_backend`]).
     pub fn new(golfer: Option<&Path>, club: Option<&Path>) -> Result<Self, SwingError> {
         Self::with_backend(golfer, club, default_backend())
     }
