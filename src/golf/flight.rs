@@ -3,8 +3,10 @@
 //! [`FlightModel::new`] compiles `models/golf/flight.toml` (built into the binary, see
 //! [`crate::pipeline::BUILTIN_MODELS`]) once, with the chosen aerodynamic model swapped in for
 //! the `ball` instance; every [`FlightModel::fly`] then only writes the launch and air into the
-//! parameter vector and integrates (CVODE Adams, stopped by the landing event). The model is immutable and `Send + Sync`, so one instance can serve
-//! many threads.
+//! parameter vector and integrates (CVODE Adams, stopped by the landing event). The model is
+//! immutable and `Send + Sync`, so one instance can serve many threads; a
+//! [`FlightSession`] ([`FlightModel::session`], one per thread) flies many launches on one
+//! integrator, re-initialised from flight to flight instead of created.
 //!
 //! Carry is the point-to-point distance from launch to landing, as the paper defines it ("the
 //! point-to-point distance the golf ball travels in the air"), measured in the horizontal plane

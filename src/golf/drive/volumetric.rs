@@ -3,7 +3,8 @@
 //!
 //! The impact model extends the golfer, so its parameters and states have the swing's flat
 //! names: every settable parameter takes the swing's value and every integrator unknown that
-//! the swing recorded takes its value at the instant (sim::simulate_from); the ball starts at
+//! the swing recorded takes its value at the instant (sim::Session::simulate_from; an
+//! [`ImpactSession`] strikes many candidates on one integrator); the ball starts at
 //! rest, [`GAP_M`] in front of the face centre along the normal, not spinning. The run ends at
 //! the model's `release` event, where the ball leaves the face (at most [`DURATION_S`] after
 //! the placement); the ball's velocity and spin there are the launch.
