@@ -165,3 +165,43 @@ fn a_session_creates_an_integrator_only_when_the_kept_one_cannot_serve() {
     assert_eq!(after.created - before.created, 3);
     assert_eq!(after.reused - before.reused, 3);
 }
+
+#[test]
+fn a_session_moves_to_another_thread_and_a_driver_is_shared_by_threads() {
+    fn shared<T: Send + Sync>(_: &T) {}
+    let m = model("models/reference/bouncing_ball.toml");
+    let p = m.default_parameters();
+    let opts = SimOptions {
+        t_end: 2.0,
+        ..SimOptions::default()
+    };
+    let fresh = fingerprint(&simulate(&m, &p, &opts));
+    let mut session = Session::new(&m);
+    assert_eq!(fingerprint(&session.simulate(&p, &opts)), fresh);
+    // The kept integrator goes with the session (one per thread, no lock), and the model stays
+    // shared: a second session runs beside it.
+    std::thread::scope(|s| {
+        let moved = s.spawn(|| fingerprint(&session.simulate(&p, &opts)));
+        let beside = s.spawn(|| fingerprint(&Session::new(&m).simulate(&p, &opts)));
+        assert_eq!(moved.join().expect("the thread runs"), fresh);
+        assert_eq!(beside.join().expect("the thread runs"), fresh);
+    });
+    // The drive's types stay shareable by the optimizer's threads.
+    let flight = fairway::golf::FlightModel::new(fairway::golf::AeroModel::Calibrated)
+        .expect("the flight model compiles");
+    shared(&flight);
+    shared(&fairway::golf::drive::Driver::new(
+        fairway::golf::swing::SwingModel::builtin().expect("the golfer compiles"),
+        flight.clone(),
+    ));
+    let mut flights = flight.session();
+    let launch = fairway::golf::Launch::from_monitor(67.0, 0.25, 0.0, 260.0, 0.0);
+    let air = fairway::golf::Air::default();
+    let here = flights.fly(&launch, &air).expect("the ball flies");
+    let there = std::thread::scope(|s| {
+        s.spawn(|| flights.fly(&launch, &air).expect("the ball flies"))
+            .join()
+            .expect("the thread runs")
+    });
+    assert_eq!(format!("{here:?}"), format!("{there:?}"));
+}
