@@ -20,17 +20,17 @@ pub mod window;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::golf::flight::{FlightError, FlightModel, FlightResult};
+use crate::golf::flight::{FlightError, FlightModel, FlightResult, FlightSession};
 use crate::golf::impact::linalg::{add, scale, M3, V3};
 use crate::golf::impact::{momentum_impact, Body, ImpactError};
 use crate::golf::launch::{Air, Launch};
 use crate::golf::swing::{Swing, SwingError, SwingFile, SwingModel};
-use crate::sim::ParamSet;
+use crate::sim::{LinearSolverChoice, ParamSet};
 
 pub use angles::{launch_numbers, LaunchNumbers};
 pub use ground::{GROUND_TOLERANCE_M, LIFT_OFF_M};
 pub use state::Face;
-pub use volumetric::ImpactModel;
+pub use volumetric::{ImpactModel, ImpactSession};
 
 /// How the ball and the face meet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -321,7 +321,7 @@ impl Driver {
 
     /// Adds the volumetric impact model with club file `club` (None: the rigid club), compiled
     /// only when a drive first strikes a ball with it (a swing without candidates never needs
-    /// it).
+    /// it), with the golfer's backend and linear solver.
     pub fn with_volumetric_club(mut self, club: Option<&std::path::Path>) -> Self {
         self.impact_club = Some(club.map(std::path::Path::to_path_buf));
         self
@@ -337,8 +337,21 @@ impl Driver {
             .ok_or_else(|| DriveError::BadInput {
                 what: "the volumetric impact needs Driver::with_volumetric".into(),
             })?;
-        let m = ImpactModel::new(club.as_deref())?;
+        let path = std::path::Path::new(volumetric::IMPACT_MODEL);
+        let backend = self.swing.compiled().dae().backend();
+        let mut m = ImpactModel::from_file_with_backend(path, club.as_deref(), backend)?;
+        m.set_linear_solver(self.swing.linear_solver());
         Ok(self.impact.get_or_init(|| m))
+    }
+
+    /// Sets the linear solver of the integrator's Newton iteration for the swings and the
+    /// volumetric impacts from now on (`fairway drive --linear-solver`; the flights use the
+    /// fixed-point iteration of CVODE Adams, which has none).
+    pub fn set_linear_solver(&mut self, choice: LinearSolverChoice) {
+        self.swing.set_linear_solver(choice);
+        if let Some(m) = self.impact.get_mut() {
+            m.set_linear_solver(choice);
+        }
     }
 
     /// The golfer model.
@@ -399,22 +412,36 @@ impl Driver {
                 phases,
             });
         }
+        // One integrator for every candidate's impact and one for every flight (`sim::Session`):
+        // the candidates are short runs of the same two models.
+        let mut flights = self.flight.session();
+        let mut impacts = match opts.impact {
+            ImpactKind::Momentum => None,
+            ImpactKind::Volumetric => {
+                // Compiled on the first drive that strikes a ball (there is a candidate).
+                let clock = std::time::Instant::now();
+                let model = self.impact_model()?;
+                phases.impacts_s += clock.elapsed().as_secs_f64();
+                Some(model.session())
+            }
+        };
         let mut candidates = Vec::new();
         for tc in window::spread(&iv, opts.candidates) {
             let row = state::row_at(res, tc);
             let face = face_at(&row);
             let ground = ground::deepest_touch(t, &gap, clearance, tc)
                 .map(|(depth_m, time_s)| Discard::GroundContact { depth_m, time_s });
-            let strike = match opts.impact {
-                ImpactKind::Momentum => Strike::Momentum(&head),
-                ImpactKind::Volumetric => Strike::Volumetric {
-                    model: self.impact_model()?,
+            let strike = match &mut impacts {
+                None => Strike::Momentum(&head),
+                Some(session) => Strike::Volumetric {
+                    session,
                     params: &p,
                     names: &res.names,
                     row: &row,
                 },
             };
-            candidates.push(self.candidate(tc, &face, strike, ground, &opts.air, &mut phases)?);
+            let sessions = (strike, &mut flights);
+            candidates.push(self.candidate(tc, &face, sessions, ground, &opts.air, &mut phases)?);
         }
         let carry = |c: &Candidate| c.shot.as_ref().map_or(f64::NEG_INFINITY, |s| s.carry_m);
         let longest = |ok: &dyn Fn(&Candidate) -> bool| {
@@ -441,7 +468,7 @@ impl Driver {
         &self,
         tc: f64,
         face: &Face,
-        strike: Strike<'_>,
+        (strike, flights): (Strike<'_, '_>, &mut FlightSession<'_>),
         ground: Option<Discard>,
         air: &Air,
         phases: &mut Phases,
@@ -491,14 +518,15 @@ impl Driver {
                 }
             }
             Strike::Volumetric {
-                model,
+                session,
                 params,
                 names,
                 row,
             } => {
                 let placed = add(face.r, scale(BALL_RADIUS_M + volumetric::GAP_M, n));
                 let s =
-                    match model.strike((self.swing.compiled(), params), (names, row), tc, placed) {
+                    match session.strike((self.swing.compiled(), params), (names, row), tc, placed)
+                    {
                         Ok(s) => s,
                         Err(e @ DriveError::NoRelease { .. }) => {
                             phases.impacts_s += clock.elapsed().as_secs_f64();
@@ -526,7 +554,7 @@ impl Driver {
             )));
         }
         let clock = std::time::Instant::now();
-        let flight = self.fly(&launch, air)?;
+        let flight = self.fly_in(flights, &launch, air)?;
         phases.flights_s += clock.elapsed().as_secs_f64();
         let shot = shot(face, &launch, &flight, contact);
         let broken: Vec<Discard> = [
@@ -550,6 +578,17 @@ impl Driver {
 
     /// Flies `launch` to the ground: landing when the ball centre comes down to one radius.
     pub fn fly(&self, launch: &Launch, air: &Air) -> Result<FlightResult, DriveError> {
+        self.fly_in(&mut self.flight.session(), launch, air)
+    }
+
+    /// [`fly`](Self::fly) on the integrator of `flights`, a session of this driver's flight
+    /// model.
+    fn fly_in(
+        &self,
+        flights: &mut FlightSession<'_>,
+        launch: &Launch,
+        air: &Air,
+    ) -> Result<FlightResult, DriveError> {
         let mut set = self.flight.params();
         let z_land = self
             .flight
@@ -559,7 +598,7 @@ impl Driver {
                 name: "z_land".into(),
             })?;
         set.set(z_land, BALL_RADIUS_M).map_err(FlightError::from)?;
-        Ok(self.flight.fly_with(launch, air, &set)?)
+        Ok(flights.fly_with(launch, air, &set)?)
     }
 
     /// The face frame of the recorded `swing` at time `t` (interpolated: [`state::row_at`]).
@@ -626,12 +665,13 @@ impl Driver {
 }
 
 /// How one candidate's ball is struck.
-enum Strike<'a> {
+enum Strike<'a, 's> {
     /// The momentum model with these head properties.
     Momentum(&'a HeadParameters),
-    /// The volumetric contact, from the swing's parameters and its recorded row at the instant.
+    /// The volumetric contact (on the drive's impact session), from the swing's parameters and
+    /// its recorded row at the instant.
     Volumetric {
-        model: &'a ImpactModel,
+        session: &'a mut ImpactSession<'s>,
         params: &'a [f64],
         names: &'a [String],
         row: &'a [f64],

@@ -3,7 +3,8 @@
 //!
 //! The impact model extends the golfer, so its parameters and states have the swing's flat
 //! names: every settable parameter takes the swing's value and every integrator unknown that
-//! the swing recorded takes its value at the instant (sim::simulate_from); the ball starts at
+//! the swing recorded takes its value at the instant (sim::Session::simulate_from; an
+//! [`ImpactSession`] strikes many candidates on one integrator); the ball starts at
 //! rest, [`GAP_M`] in front of the face centre along the normal, not spinning. The run ends at
 //! the model's `release` event, where the ball leaves the face (at most [`DURATION_S`] after
 //! the placement); the ball's velocity and spin there are the launch.
@@ -14,10 +15,13 @@
 
 use std::path::Path;
 
+use crate::eval::{default_backend, Backend};
 use crate::golf::impact::linalg::V3;
 use crate::golf::swing::{club_algebraic_atol, club_options, SwingError};
-use crate::pipeline::{builtin_loader, compile_file_with};
-use crate::sim::{simulate_from, CompiledModel, OutputTimes, SimOptions, SimResult, VarSelection};
+use crate::pipeline::{builtin_loader, compile_file_with, CompileOptions};
+use crate::sim::{
+    CompiledModel, LinearSolverChoice, OutputTimes, Session, SimOptions, SimResult, VarSelection,
+};
 
 use super::DriveError;
 
@@ -97,6 +101,8 @@ impl Strike {
 pub struct ImpactModel {
     model: CompiledModel,
     atol_of: Vec<(String, f64)>,
+    /// The Newton iteration's linear solver ([`set_linear_solver`](Self::set_linear_solver)).
+    linear_solver: LinearSolverChoice,
     vars: Vec<crate::sim::FlatVarId>,
     /// How the swing's parameters and recorded columns map onto this model, worked out by
     /// name on the first strike (the swing model and its columns are the same for every
@@ -139,10 +145,23 @@ impl ImpactModel {
 
     /// Compiles the impact model of file `path`: one that extends `DriveImpact` (its ball,
     /// contact and `touch` and `release` events), adding what it likes (the contact impulse as
-    /// states, say: tests/models/drive_impact_impulse.toml).
+    /// states, say: tests/models/drive_impact_impulse.toml). Evaluated by the process default
+    /// backend.
     pub fn from_file(path: &Path, club: Option<&Path>) -> Result<Self, DriveError> {
+        Self::from_file_with_backend(path, club, default_backend())
+    }
+
+    /// [`from_file`](Self::from_file), the model evaluated by `backend`.
+    pub fn from_file_with_backend(
+        path: &Path,
+        club: Option<&Path>,
+        backend: Backend,
+    ) -> Result<Self, DriveError> {
         let loader = builtin_loader();
-        let opts = club_options(&loader, club)?;
+        let opts = CompileOptions {
+            backend: Some(backend),
+            ..club_options(&loader, club)?
+        };
         let (_, model) = compile_file_with(&loader, path, &opts).map_err(SwingError::from)?;
         let vars = VARS
             .iter()
@@ -158,6 +177,7 @@ impl ImpactModel {
         Ok(Self {
             model,
             atol_of,
+            linear_solver: LinearSolverChoice::Auto,
             vars,
             plan: std::sync::OnceLock::new(),
         })
@@ -166,6 +186,12 @@ impl ImpactModel {
     /// The compiled model.
     pub fn compiled(&self) -> &CompiledModel {
         &self.model
+    }
+
+    /// Sets the linear solver of the integrator's Newton iteration for the strikes from now on
+    /// (default [`LinearSolverChoice::Auto`]: KLU for the impact model's 45 unknowns and more).
+    pub fn set_linear_solver(&mut self, choice: LinearSolverChoice) {
+        self.linear_solver = choice;
     }
 
     /// Maps the swing's settable parameters and recorded columns onto this model by name.
@@ -206,11 +232,55 @@ impl ImpactModel {
         Ok(StartPlan { params, slots })
     }
 
+    /// A session of strikes with this model on one integrator, reused from strike to strike
+    /// (`sim::Session`): what a drive uses for its candidates. The same results as
+    /// [`strike`](Self::strike), to the bit.
+    pub fn session(&self) -> ImpactSession<'_> {
+        ImpactSession {
+            impact: self,
+            sim: Session::new(&self.model),
+        }
+    }
+
     /// Strikes a ball at rest whose centre is at `centre` (already [`GAP_M`] off the face)
     /// at time `tc`, the golfer and club starting from `state` (the swing's recorded row at
-    /// `tc`, columns `names`) with the swing's parameters `swing_params` of `swing_model`.
+    /// `tc`, columns `names`) with the swing's parameters `swing_params` of `swing_model`
+    /// (on an integrator of its own; [`ImpactSession::strike`] reuses one).
     pub fn strike(
         &self,
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
+        tc: f64,
+        centre: V3,
+    ) -> Result<Strike, DriveError> {
+        self.session().strike(swing, state, tc, centre)
+    }
+
+    /// [`strike`](Self::strike), also recording every variable every `dt` from the placement
+    /// to the release (and before and after each event): the contact's history, for checks.
+    pub fn strike_recorded(
+        &self,
+        swing: (&CompiledModel, &[f64]),
+        state: (&[String], &[f64]),
+        tc: f64,
+        centre: V3,
+        dt: f64,
+    ) -> Result<(Strike, SimResult), DriveError> {
+        self.session().strike_recorded(swing, state, tc, centre, dt)
+    }
+}
+
+/// Strikes of one [`ImpactModel`] on one integrator ([`ImpactModel::session`]).
+#[derive(Debug)]
+pub struct ImpactSession<'a> {
+    impact: &'a ImpactModel,
+    sim: Session<'a>,
+}
+
+impl ImpactSession<'_> {
+    /// [`ImpactModel::strike`] on the session's integrator.
+    pub fn strike(
+        &mut self,
         swing: (&CompiledModel, &[f64]),
         state: (&[String], &[f64]),
         tc: f64,
@@ -227,15 +297,14 @@ impl ImpactModel {
             })
             .collect();
         let output = OutputTimes::Times(times);
-        let vars = VarSelection::Ids(self.vars.clone());
+        let vars = VarSelection::Ids(self.impact.vars.clone());
         let (strike, _) = self.run(swing, state, (tc, centre), output, vars)?;
         Ok(strike)
     }
 
-    /// [`strike`](Self::strike), also recording every variable every `dt` from the placement
-    /// to the release (and before and after each event): the contact's history, for checks.
+    /// [`ImpactModel::strike_recorded`] on the session's integrator.
     pub fn strike_recorded(
-        &self,
+        &mut self,
         swing: (&CompiledModel, &[f64]),
         state: (&[String], &[f64]),
         tc: f64,
@@ -247,21 +316,22 @@ impl ImpactModel {
     }
 
     fn run(
-        &self,
+        &mut self,
         (swing_model, swing_params): (&CompiledModel, &[f64]),
         (names, state): (&[String], &[f64]),
         (tc, centre): (f64, V3),
         output: OutputTimes,
         vars: VarSelection,
     ) -> Result<(Strike, SimResult), DriveError> {
-        let plan = match self.plan.get() {
+        let impact = self.impact;
+        let plan = match impact.plan.get() {
             Some(plan) => plan,
             None => {
-                let plan = self.start_plan(swing_model, names)?;
-                self.plan.get_or_init(|| plan)
+                let plan = impact.start_plan(swing_model, names)?;
+                impact.plan.get_or_init(|| plan)
             }
         };
-        let mut set = self.model.param_set();
+        let mut set = impact.model.param_set();
         for &(j, k) in &plan.params {
             set.set(k, swing_params[j]).map_err(SwingError::from)?;
         }
@@ -279,14 +349,18 @@ impl ImpactModel {
             t_end: tc + DURATION_S,
             rtol: RTOL,
             atol: ATOL,
-            atol_of: self.atol_of.clone(),
+            atol_of: impact.atol_of.clone(),
             initial_step: Some(INITIAL_STEP_S),
+            linear_solver: impact.linear_solver,
             output,
             algebraic_error_test: false,
             vars,
             ..SimOptions::default()
         };
-        let res = simulate_from(&self.model, &p, &start, &opts).map_err(SwingError::from)?;
+        let res = self
+            .sim
+            .simulate_from(&p, &start, &opts)
+            .map_err(SwingError::from)?;
         let col = VARS.map(|n| res.column(n));
         let event = |name: &str| res.events.iter().find(|e| e.name == name).map(|e| e.t);
         let value = |row: &[f64], k: usize| col[k].map_or(f64::NAN, |j| row[j]);
