@@ -346,6 +346,19 @@ pub fn budgets(passes: &[(&str, u32)], no_fit: bool) -> Result<(), Failure> {
     )))
 }
 
+/// The `--linear-solver` value of `simulate`, `swing`, `drive` and `modes` (`None`: not given);
+/// an unknown name is a usage error naming the choices.
+pub fn linear_solver(arg: Option<&str>) -> Result<Option<LinearSolverChoice>, Failure> {
+    arg.map(|s| {
+        LinearSolverChoice::parse(s).ok_or_else(|| {
+            Failure::Usage(anyhow!(
+                "--linear-solver: unknown linear solver `{s}` (auto, dense, band, sparse)"
+            ))
+        })
+    })
+    .transpose()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -419,17 +432,4 @@ mod tests {
         assert_eq!(code, 2);
         assert!(text.starts_with("--evals and --global-evals:"), "{text}");
     }
-}
-
-/// The `--linear-solver` value of `simulate`, `swing`, `drive` and `modes` (`None`: not given);
-/// an unknown name is a usage error naming the choices.
-pub fn linear_solver(arg: Option<&str>) -> Result<Option<LinearSolverChoice>, Failure> {
-    arg.map(|s| {
-        LinearSolverChoice::parse(s).ok_or_else(|| {
-            Failure::Usage(anyhow!(
-                "--linear-solver: unknown linear solver `{s}` (auto, dense, band, sparse)"
-            ))
-        })
-    })
-    .transpose()
 }
