@@ -6,17 +6,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use fairway::golf::drive::{
-    Candidate, Drive, DriveOptions, Driver, ImpactKind, Shot, DEFAULT_CANDIDATES,
-};
-use fairway::golf::flight::{AeroModel, FlightModel};
-use fairway::golf::swing::{self, csv_columns, SwingFile, SwingModel, CLUB_FLEXIBLE};
+use fairway::golf::drive::{Candidate, Drive, DriveOptions, Driver, Shot};
+use fairway::golf::swing::{self, csv_columns, SwingFile};
 use fairway::sim::{SimResult, Sink};
 use serde_json::{json, Value};
 
+use super::drive_setup::{DriveProblem, DriveProblemArgs};
 use super::output::{CsvSink, Output};
-use super::simulate::overrides;
-use super::validate;
 use super::{emit, outln, Failure};
 
 /// Spacing of the flight CSV, s (as `fairway flight --output`).
@@ -45,33 +41,8 @@ pub struct DriveArgs {
     /// models/golf/swings/table1.toml, the paper's optimum).
     #[arg(long)]
     swing: Option<PathBuf>,
-    /// Golfer model file (default: the built-in models/golf/golfer.toml).
-    #[arg(long)]
-    golfer: Option<PathBuf>,
-    /// Club model file whose `model` replaces the golfer's `club` (default: the built-in
-    /// flexible club, models/golf/club_flexible.toml; `models/golf/club_rigid.toml` for the
-    /// rigid one).
-    #[arg(long)]
-    club: Option<PathBuf>,
-    /// Impact model: `volumetric` (the ball in volumetric contact with the face, simulated with
-    /// golfer and club through the impact) or `momentum` (rigid free-body impulse, e = 0.83,
-    /// the head's full inertia; the fast option).
-    #[arg(long, default_value = "volumetric")]
-    impact: String,
-    /// Aerodynamic coefficient model of the flight: calibrated, smits-smith or lyu.
-    #[arg(long, default_value = "calibrated")]
-    aero: String,
-    /// Set a golfer parameter: `--set H=1.9m` (repeatable; applied after the swing file's
-    /// timings).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-    /// Linear solver of the integrator's Newton iteration: auto (from the Jacobian's size and
-    /// structure), dense, band, sparse (KLU); for the swing and the volumetric impacts.
-    #[arg(long)]
-    linear_solver: Option<String>,
-    /// Number of candidate impact instants spread over the window a teed ball can be in.
-    #[arg(long, default_value_t = DEFAULT_CANDIDATES)]
-    candidates: usize,
+    #[command(flatten)]
+    problem: DriveProblemArgs,
     /// Print the result as JSON (keys carry their units).
     #[arg(long)]
     json: bool,
@@ -81,57 +52,19 @@ pub struct DriveArgs {
     output: Option<PathBuf>,
 }
 
-fn usage(msg: String) -> Failure {
-    Failure::Usage(anyhow!(msg))
-}
-
 /// Runs `fairway drive`.
 pub fn run(a: &DriveArgs) -> Result<(), Failure> {
-    let aero = AeroModel::parse(&a.aero).ok_or_else(|| {
-        usage(format!(
-            "--aero: unknown model `{}` (calibrated, smits-smith, lyu)",
-            a.aero
-        ))
-    })?;
-    let impact = ImpactKind::parse(&a.impact).ok_or_else(|| {
-        usage(format!(
-            "--impact: unknown model `{}` (volumetric, momentum)",
-            a.impact
-        ))
-    })?;
-    if impact == ImpactKind::Volumetric && a.golfer.is_some() {
-        return Err(usage(
-            "--golfer: the volumetric impact model extends the built-in golfer \
-             (models/golf/drive_impact.toml); use --impact momentum with another golfer"
-                .into(),
-        ));
-    }
-    if a.candidates == 0 {
-        return Err(usage("--candidates: at least 1".into()));
-    }
-    let linear_solver = validate::linear_solver(a.linear_solver.as_deref())?;
+    a.problem.check()?;
     let file = match &a.swing {
         Some(p) => SwingFile::read(p)?,
         None => swing::table1()?,
     };
-    let club = a
-        .club
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(CLUB_FLEXIBLE));
-    let model = SwingModel::new(a.golfer.as_deref(), Some(&club))?;
-    let mut driver = Driver::new(model, FlightModel::new(aero)?);
-    if let Some(choice) = linear_solver {
-        driver.set_linear_solver(choice);
-    }
-    if impact == ImpactKind::Volumetric {
-        driver = driver.with_volumetric_club(Some(&club));
-    }
-    let set = overrides(driver.swing_model().compiled(), &a.set)?;
-    let opts = DriveOptions {
-        candidates: a.candidates,
-        impact,
-        ..DriveOptions::default()
-    };
+    let DriveProblem {
+        driver,
+        options: opts,
+        club,
+    } = a.problem.build()?;
+    let set = a.problem.overrides(&driver)?;
     let d = driver.drive(&file, &set, &opts)?;
     if let Some(dir) = &a.output {
         write_outputs(dir, &driver, &d, &opts)?;
@@ -209,8 +142,8 @@ fn json_report(a: &DriveArgs, club: &Path, d: &Drive) -> Value {
                 .map_or(swing::TABLE1_PATH.into(), |p| p.display().to_string())),
         );
         o.insert("club".into(), json!(club.display().to_string()));
-        o.insert("impact".into(), json!(a.impact));
-        o.insert("aero".into(), json!(a.aero));
+        o.insert("impact".into(), json!(a.problem.impact));
+        o.insert("aero".into(), json!(a.problem.aero));
         o.insert(
             "candidates".into(),
             Value::Array(d.candidates.iter().map(candidate_json).collect()),

@@ -3,6 +3,7 @@
 
 mod check;
 mod drive;
+mod drive_setup;
 mod fit_aero;
 mod fit_swing;
 mod flight;

@@ -10,23 +10,20 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use fairway::golf::drive::{
-    Drive, DriveError, DriveOptions, Driver, ImpactKind, DEFAULT_CANDIDATES,
-};
-use fairway::golf::flight::{AeroModel, FlightModel};
+use fairway::golf::drive::{Drive, DriveError};
 use fairway::golf::optimize::log::{self as runlog, Header, Log};
 use fairway::golf::optimize::multistart::{self, verify_replay};
 use fairway::golf::optimize::objective::YARD_M;
 use fairway::golf::optimize::{
     Control, DriveEvaluator, Evaluate, Event, RunResult, RunSettings, StartPoints, SwingProblem,
 };
-use fairway::golf::swing::{self, SwingError, SwingFile, SwingModel, CLUB_FLEXIBLE};
+use fairway::golf::swing::{self, SwingError, SwingFile};
 use fairway::optimize::{GlobalAlgorithm, LocalAlgorithm, StopReason};
 use serde_json::{json, Value};
 
+use super::drive_setup::{DriveProblem, DriveProblemArgs};
 use super::output::Output;
 use super::progress::Progress;
-use super::simulate::overrides;
 use super::{drive as drive_cli, emit, interrupt, outln, stop_reason, Failure};
 
 /// Default drives of a run: what a default run (flexible club, volumetric impact, about 3.8 s
@@ -45,25 +42,8 @@ pub struct OptimizeArgs {
     /// also the first start.
     #[arg(long)]
     swing: Option<PathBuf>,
-    /// Golfer model file (default: the built-in models/golf/golfer.toml; needs `--impact
-    /// momentum`, as for `fairway drive`).
-    #[arg(long)]
-    golfer: Option<PathBuf>,
-    /// Club model file (default: the built-in flexible club, models/golf/club_flexible.toml).
-    #[arg(long)]
-    club: Option<PathBuf>,
-    /// Impact model of the drives: `volumetric` or `momentum` (as `fairway drive --impact`).
-    #[arg(long, default_value = "volumetric")]
-    impact: String,
-    /// Aerodynamic model of the flights: calibrated, smits-smith or lyu.
-    #[arg(long, default_value = "calibrated")]
-    aero: String,
-    /// Candidate impact instants of each drive (as `fairway drive --candidates`).
-    #[arg(long, default_value_t = DEFAULT_CANDIDATES)]
-    candidates: usize,
-    /// Set a golfer parameter for every drive: `--set H=1.9m` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
+    #[command(flatten)]
+    problem: DriveProblemArgs,
     /// Narrow one variable's bounds: `--bound W_off_down=0.9:1.0` (repeatable; inside the swing
     /// file's bounds).
     #[arg(long = "bound", value_name = "NAME=LO:HI")]
@@ -201,33 +181,12 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
             a.local
         ))
     })?;
-    let aero = AeroModel::parse(&a.aero).ok_or_else(|| {
-        usage(format!(
-            "--aero: unknown model `{}` (calibrated, smits-smith, lyu)",
-            a.aero
-        ))
-    })?;
-    let impact = ImpactKind::parse(&a.impact).ok_or_else(|| {
-        usage(format!(
-            "--impact: unknown model `{}` (volumetric, momentum)",
-            a.impact
-        ))
-    })?;
+    a.problem.check()?;
     let start_points = match a.start.as_str() {
         "random" => StartPoints::Random,
         "file" => StartPoints::File,
         other => return Err(usage(format!("--start: `{other}` (random, file)"))),
     };
-    if impact == ImpactKind::Volumetric && a.golfer.is_some() {
-        return Err(usage(
-            "--golfer: the volumetric impact model extends the built-in golfer; use --impact \
-             momentum with another golfer"
-                .into(),
-        ));
-    }
-    if a.candidates == 0 {
-        return Err(usage("--candidates: at least 1".into()));
-    }
     let time_limit = match &a.time_limit {
         Some(t) => Some(seconds(t).ok_or_else(|| {
             usage(format!(
@@ -263,22 +222,17 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
     };
     let table1 = swing::table1()?;
     let problem = problem(a, file)?;
-    let club = a
-        .club
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(CLUB_FLEXIBLE));
     let header = Header {
         format: runlog::FORMAT.into(),
-        problem: json!({
-            "variables": problem.variables(),
-            "swing": a.swing.as_deref().map_or(swing::TABLE1_PATH.into(), |p| p.display().to_string()),
-            "golfer": a.golfer.as_deref().map(|p| p.display().to_string()),
-            "club": club.display().to_string(),
-            "impact": a.impact,
-            "aero": a.aero,
-            "candidates": a.candidates,
-            "set": a.set,
-        }),
+        problem: {
+            let mut p = a.problem.to_json();
+            p["variables"] = json!(problem.variables());
+            p["swing"] = json!(a
+                .swing
+                .as_deref()
+                .map_or(swing::TABLE1_PATH.into(), |p| p.display().to_string()));
+            p
+        },
         settings: settings.to_json(),
     };
     // Read and check the log to resume before the models compile, so a wrong log fails at once.
@@ -302,17 +256,12 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
         }
     };
 
-    let model = SwingModel::new(a.golfer.as_deref(), Some(&club))?;
-    let mut driver = Driver::new(model, FlightModel::new(aero)?);
-    if impact == ImpactKind::Volumetric {
-        driver = driver.with_volumetric_club(Some(&club));
-    }
-    let extra = overrides(driver.swing_model().compiled(), &a.set)?;
-    let options = DriveOptions {
-        candidates: a.candidates,
-        impact,
-        ..DriveOptions::default()
-    };
+    let DriveProblem {
+        driver,
+        options,
+        club,
+    } = a.problem.build()?;
+    let extra = a.problem.overrides(&driver)?;
     let evaluator = DriveEvaluator::new(&driver, &problem, extra.clone(), options.clone());
 
     let log = match (&a.resume, &replay) {
