@@ -215,6 +215,15 @@ fn bad_input_exits_2_and_names_it() {
         ),
         "--evals/--local-evals/--starts",
     );
+    // The drive's own options are checked as `fairway drive` checks them (the same code).
+    refused(
+        &args(&log("f.jsonl"), &[("--linear-solver", "cholesky")]),
+        "--linear-solver: unknown linear solver `cholesky`",
+    );
+    refused(
+        &args(&log("g.jsonl"), &[("--aero", "magnus")]),
+        "--aero: unknown model `magnus`",
+    );
     // A log from a different problem (another number of candidates) is refused, by key.
     let first = log("first.jsonl");
     let small = [("--evals", "4"), ("--local-evals", "0")];
@@ -229,6 +238,10 @@ fn bad_input_exits_2_and_names_it() {
     refused(
         &resume(&[("--candidates", "8")]),
         "the log is from a different problem (`candidates`)",
+    );
+    refused(
+        &resume(&[("--linear-solver", "dense")]),
+        "the log is from a different problem (`linear_solver`)",
     );
     // ... and so is one from other settings.
     refused(&resume(&[("--evals", "6")]), "different settings (`evals`)");

@@ -144,7 +144,7 @@ fn plot(
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(50)
-            .build_cartesian_2d(0.0..n as f64, 100.0..240.0)?;
+            .build_cartesian_2d(0.0..n as f64, 100.0..250.0)?;
         chart
             .configure_mesh()
             .x_desc("drives of the run (start)")

@@ -26,11 +26,14 @@ use super::output::Output;
 use super::progress::Progress;
 use super::{drive as drive_cli, emit, interrupt, outln, stop_reason, Failure};
 
-/// Default drives of a run: what a default run (flexible club, volumetric impact, about 3.8 s
-/// a drive) does in about 10 minutes on 2 cores (docs/optimization.md, "Budgets").
-pub const DEFAULT_EVALS: u32 = 320;
-/// Default drives of the local passes, out of [`DEFAULT_EVALS`].
-pub const DEFAULT_LOCAL_EVALS: u32 = 80;
+/// Default drives of a run: 2 starts of 400, the size at which every start of the measured
+/// default runs beat the Table-1 swing's carry from random starts (docs/optimization.md §6; a
+/// third of it, 320, left two seeds of three short). About 40 minutes on 2 cores
+/// (docs/performance.md, "The swing optimizer").
+pub const DEFAULT_EVALS: u32 = 800;
+/// Default drives of the local passes, out of [`DEFAULT_EVALS`]: a quarter, the split of the
+/// algorithm study (300 global + 100 local per start, docs/optimization.md §5).
+pub const DEFAULT_LOCAL_EVALS: u32 = 200;
 /// Default independent starts: one per core of the 2-core machines the project targets.
 pub const DEFAULT_STARTS: u32 = 2;
 
