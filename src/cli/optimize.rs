@@ -26,9 +26,9 @@ use super::output::Output;
 use super::progress::Progress;
 use super::{drive as drive_cli, emit, interrupt, outln, stop_reason, Failure};
 
-/// Default drives of a run: 2 starts of 400, the size at which every start of the measured
-/// default runs beat the Table-1 swing's carry from random starts (docs/optimization.md §6; a
-/// third of it, 320, left two seeds of three short). About 40 minutes on 2 cores
+/// Default drives of a run: 2 starts of 400, the size at which every measured default run (and
+/// five of their six starts) beat the Table-1 swing's carry from random starts
+/// (docs/optimization.md §6; 320 left two seeds of three short). About 40 minutes on 2 cores
 /// (docs/performance.md, "The swing optimizer").
 pub const DEFAULT_EVALS: u32 = 800;
 /// Default drives of the local passes, out of [`DEFAULT_EVALS`]: a quarter, the split of the
