@@ -54,7 +54,7 @@ pub struct DriveArgs {
 
 /// Runs `fairway drive`.
 pub fn run(a: &DriveArgs) -> Result<(), Failure> {
-    a.problem.check()?;
+    let checked = a.problem.check()?;
     let file = match &a.swing {
         Some(p) => SwingFile::read(p)?,
         None => swing::table1()?,
@@ -63,7 +63,7 @@ pub fn run(a: &DriveArgs) -> Result<(), Failure> {
         driver,
         options: opts,
         club,
-    } = a.problem.build()?;
+    } = a.problem.build(checked)?;
     let set = a.problem.overrides(&driver)?;
     let d = driver.drive(&file, &set, &opts)?;
     if let Some(dir) = &a.output {

@@ -9,7 +9,7 @@ use clap::Args;
 use fairway::golf::drive::{DriveOptions, Driver, ImpactKind, DEFAULT_CANDIDATES};
 use fairway::golf::flight::{AeroModel, FlightModel};
 use fairway::golf::swing::{SwingModel, CLUB_FLEXIBLE};
-use fairway::sim::ParamSet;
+use fairway::sim::{LinearSolverChoice, ParamSet};
 use serde_json::{json, Value};
 
 use super::simulate::overrides;
@@ -63,10 +63,18 @@ fn usage(msg: String) -> Failure {
     Failure::Usage(anyhow!(msg))
 }
 
+/// The options of [`DriveProblemArgs`] parsed and checked ([`DriveProblemArgs::check`]).
+#[derive(Clone, Copy, Debug)]
+pub struct CheckedProblem {
+    impact: ImpactKind,
+    aero: AeroModel,
+    linear_solver: Option<LinearSolverChoice>,
+}
+
 impl DriveProblemArgs {
-    /// The impact and aerodynamic models named, and the other options checked, before
-    /// anything compiles (a refused option exits 2 at once).
-    pub fn check(&self) -> Result<(ImpactKind, AeroModel), Failure> {
+    /// The impact and aerodynamic models and the linear solver named, and the other options
+    /// checked, before anything compiles (a refused option exits 2 at once).
+    pub fn check(&self) -> Result<CheckedProblem, Failure> {
         let aero = AeroModel::parse(&self.aero).ok_or_else(|| {
             usage(format!(
                 "--aero: unknown model `{}` (calibrated, smits-smith, lyu)",
@@ -89,8 +97,12 @@ impl DriveProblemArgs {
         if self.candidates == 0 {
             return Err(usage("--candidates: at least 1".into()));
         }
-        validate::linear_solver(self.linear_solver.as_deref())?;
-        Ok((impact, aero))
+        let linear_solver = validate::linear_solver(self.linear_solver.as_deref())?;
+        Ok(CheckedProblem {
+            impact,
+            aero,
+            linear_solver,
+        })
     }
 
     /// The club model file the drive uses.
@@ -113,13 +125,17 @@ impl DriveProblemArgs {
         })
     }
 
-    /// Compiles the models and applies the options.
-    pub fn build(&self) -> Result<DriveProblem, Failure> {
-        let (impact, aero) = self.check()?;
+    /// Compiles the models and applies the options `checked` by [`check`](Self::check).
+    pub fn build(&self, checked: CheckedProblem) -> Result<DriveProblem, Failure> {
+        let CheckedProblem {
+            impact,
+            aero,
+            linear_solver,
+        } = checked;
         let club = self.club();
         let model = SwingModel::new(self.golfer.as_deref(), Some(&club))?;
         let mut driver = Driver::new(model, FlightModel::new(aero)?);
-        if let Some(choice) = validate::linear_solver(self.linear_solver.as_deref())? {
+        if let Some(choice) = linear_solver {
             driver.set_linear_solver(choice);
         }
         if impact == ImpactKind::Volumetric {

@@ -184,7 +184,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
             a.local
         ))
     })?;
-    a.problem.check()?;
+    let checked = a.problem.check()?;
     let start_points = match a.start.as_str() {
         "random" => StartPoints::Random,
         "file" => StartPoints::File,
@@ -263,7 +263,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), Failure> {
         driver,
         options,
         club,
-    } = a.problem.build()?;
+    } = a.problem.build(checked)?;
     let extra = a.problem.overrides(&driver)?;
     let evaluator = DriveEvaluator::new(&driver, &problem, extra.clone(), options.clone());
 
