@@ -27,6 +27,16 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// The `--json` output of the command `args` with `--linear-solver dense`, then `sparse`.
+fn dense_and_sparse(args: &[&str]) -> (Value, Value) {
+    let run = |ls: &str| {
+        let mut all = args.to_vec();
+        all.extend(["--linear-solver", ls, "--json"]);
+        json(&all)
+    };
+    (run("dense"), run("sparse"))
+}
+
 fn num(v: &Value, key: &str) -> f64 {
     v[key]
         .as_f64()
@@ -57,17 +67,7 @@ fn a_drive_with_dense_and_sparse_lu_is_the_same_drive() {
     // rtol 1e-8 run it moved the ball speed by 2e-6 and the spin by 7e-6 relative
     // (docs/performance.md, "The drive"), and the carry follows the launch: 1e-5 relative.
     // (Measured: 1.2e-8 at most, in one candidate's spin.)
-    let run = |ls: &str| {
-        json(&[
-            "drive",
-            "--club",
-            "models/golf/club_rigid.toml",
-            "--linear-solver",
-            ls,
-            "--json",
-        ])
-    };
-    let (dense, sparse) = (run("dense"), run("sparse"));
+    let (dense, sparse) = dense_and_sparse(&["drive", "--club", "models/golf/club_rigid.toml"]);
     let (a, b) = (
         dense["candidates"].as_array().expect("candidates"),
         sparse["candidates"].as_array().expect("candidates"),
@@ -128,18 +128,12 @@ fn a_swing_with_dense_and_sparse_lu_is_the_same_swing() {
 fn modes_after_a_run_with_dense_and_sparse_lu_are_the_same() {
     // The damped oscillator is linear: its state matrix does not depend on the state the run
     // reaches, so the two linear solvers may change the modes by round-off only (1e-12).
-    let run = |ls: &str| {
-        json(&[
-            "modes",
-            "tests/models/damped_oscillator.toml",
-            "--at",
-            "0.5 s",
-            "--linear-solver",
-            ls,
-            "--json",
-        ])
-    };
-    let (dense, sparse) = (run("dense"), run("sparse"));
+    let (dense, sparse) = dense_and_sparse(&[
+        "modes",
+        "tests/models/damped_oscillator.toml",
+        "--at",
+        "0.5 s",
+    ]);
     let (a, b) = (
         dense["modes"].as_array().expect("modes"),
         sparse["modes"].as_array().expect("modes"),
