@@ -18,10 +18,24 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use fairway::eval::{set_default_backend, Backend};
 use fairway::golf::swing::{table1, SwingModel};
+use fairway::sim::RestartPolicy;
 
-const BACKENDS: [(&str, Backend); 2] = [
-    ("native", Backend::Native),
-    ("interpreter", Backend::Interpreter),
+/// Each case: its name, the backend, and where the integrator restarts (the default restarts
+/// only at switches that make the residual jump; `native_every_switch` is the same native
+/// swing restarting at every switch, as the engine did before, for the comparison of
+/// docs/performance.md, "Restarts only at discontinuities").
+const CASES: [(&str, Backend, RestartPolicy); 3] = [
+    ("native", Backend::Native, RestartPolicy::AtDiscontinuities),
+    (
+        "native_every_switch",
+        Backend::Native,
+        RestartPolicy::EverySwitch,
+    ),
+    (
+        "interpreter",
+        Backend::Interpreter,
+        RestartPolicy::AtDiscontinuities,
+    ),
 ];
 
 /// The golfer (rigid or flexible club) compiled for `backend`, its machine code ready.
@@ -53,19 +67,23 @@ fn swing(c: &mut Criterion) {
         (false, "table1_simulate"),
         (true, "table1_simulate_flexible"),
     ] {
-        for (name, backend) in BACKENDS {
+        for (name, backend, restarts) in CASES {
             let model = golfer(flexible, backend);
+            restarts.set_process_default();
             let s = model
                 .simulate(&file, 1.1, 1e-3, &model.params())
                 .expect("the swing runs");
             let stats = &s.result.stats;
             eprintln!(
                 "swing/{case}/{name}: {} states, {} steps, {} Jacobian evaluations, {} residual \
-                 evaluations, peak clubhead speed {:.2} m/s",
+                 evaluations, {} restarts, {} switches integrated through, peak clubhead speed \
+                 {:.6} m/s",
                 model.compiled().n_states(),
                 stats.steps,
                 stats.jacobian_evals,
                 stats.residual_evals,
+                s.result.restarts.restarts,
+                s.result.restarts.continued,
                 s.metrics.peak_speed_mps
             );
             g.bench_function(format!("{case}/{name}"), |b| {
@@ -77,6 +95,7 @@ fn swing(c: &mut Criterion) {
                     )
                 })
             });
+            RestartPolicy::AtDiscontinuities.set_process_default();
         }
     }
     // File to first step (the native backend's machine code is made in the background, so this

@@ -76,6 +76,8 @@ pub struct Ffi {
     pub set_no_inactive_root_warn: Named<unsafe extern "C" fn(Mem) -> c_int>,
     pub get_root_info: Setter<*mut c_int>,
     pub get_dky: Named<unsafe extern "C" fn(Mem, f64, c_int, sys::N_Vector) -> c_int>,
+    /// `IDAGetErrWeights` / `CVodeGetErrWeights`.
+    pub get_err_weights: Named<unsafe extern "C" fn(Mem, sys::N_Vector) -> c_int>,
     /// The nine counters of [`Stats`](crate::Stats), in its field order (steps, residual or
     /// right-hand-side evaluations, ... root evaluations).
     pub counters: [Getter<c_long>; 9],

@@ -443,6 +443,23 @@ impl<F: Family> Solver<F> {
         }
     }
 
+    /// Writes the error weights of the last step into `out` (length `n`): `1 / (rtol |y_i| +
+    /// atol_i)`, the weights of the weighted RMS norm in which the integrator tests its local
+    /// error (a norm of 1 is what one step may err by).
+    pub fn error_weights(&self, out: &mut [f64]) -> Result<(), SolverError> {
+        check_len("error weights output", out.len(), self.n())?;
+        let get = F::FFI.get_err_weights;
+        // SAFETY: live memory; the view points at `out` (length n) only during the call.
+        let code = self
+            .view
+            .with_buffer(out, |v| unsafe { (get.f)(self.mem(), v) });
+        if code == SUCCESS {
+            Ok(())
+        } else {
+            Err(self.error(get.name, code, self.t()))
+        }
+    }
+
     /// Sets a time the integrator will not step past; `solve` then returns
     /// [`StepOutcome::StopTime`] there, after which the stop time is cleared.
     pub fn set_stop_time(&mut self, t: f64) -> Result<(), SolverError> {

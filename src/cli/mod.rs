@@ -38,6 +38,11 @@ pub struct Cli {
     /// tape interpreter only.
     #[arg(long, global = true, value_enum, default_value_t = BackendArg::Native)]
     backend: BackendArg,
+    /// Where the integrator restarts at a switch of an event-guarded `if` that no event acts
+    /// on: only where the switch makes the residual jump at the run's tolerances (a continuous
+    /// switch, a kink, is integrated through), or at every switch the equations read.
+    #[arg(long, global = true, value_enum, default_value_t = RestartsArg::AtDiscontinuities)]
+    restarts: RestartsArg,
     #[command(subcommand)]
     command: Command,
 }
@@ -47,6 +52,22 @@ pub struct Cli {
 enum BackendArg {
     Native,
     Interpreter,
+}
+
+/// `--restarts`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum RestartsArg {
+    AtDiscontinuities,
+    EverySwitch,
+}
+
+impl From<RestartsArg> for fairway::sim::RestartPolicy {
+    fn from(a: RestartsArg) -> Self {
+        match a {
+            RestartsArg::AtDiscontinuities => Self::AtDiscontinuities,
+            RestartsArg::EverySwitch => Self::EverySwitch,
+        }
+    }
 }
 
 /// Makes `--backend` the default of every model the command compiles, with a note on stderr when
@@ -188,6 +209,7 @@ fn redeclarations(args: &[String]) -> Result<Vec<fairway::flatten::Redeclare>, F
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     select_backend(cli.backend);
+    fairway::sim::RestartPolicy::from(cli.restarts).set_process_default();
     if let Err(e) = interrupt::install() {
         eprintln!("warning: {e:#}");
     }

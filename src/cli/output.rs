@@ -258,6 +258,8 @@ pub fn summary(model: &CompiledModel, run: &RunSummary) -> Value {
             "error_test_failures": s.error_test_failures,
             "nonlinear_failures": s.nonlinear_failures,
             "root_evals": s.root_evals,
+            "restarts": run.restarts.restarts,
+            "switches_continued": run.restarts.continued,
             "last_order": s.last_order,
             "last_step": s.last_step,
         },

@@ -295,13 +295,16 @@ fn report(a: &SimulateArgs, model: &CompiledModel, result: &RunSummary) -> Resul
     } else {
         outln!(
             out,
-            "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events",
+            "simulated `{}` with {} to t = {} s: {} steps, {} residual evaluations, {} events, \
+             {} restarts ({} switches integrated through)",
             model.name(),
             result.solver,
             result.t_final,
             result.stats.steps,
             result.stats.residual_evals,
-            result.events.len()
+            result.events.len(),
+            result.restarts.restarts,
+            result.restarts.continued
         );
         for (n, v) in result.all_names.iter().zip(&result.final_values) {
             outln!(out, "  {n} = {v}");

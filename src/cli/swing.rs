@@ -119,6 +119,8 @@ pub fn run(a: &SwingArgs) -> Result<(), Failure> {
             "solver": s.run.solver,
             "steps": s.run.stats.steps,
             "jacobians": s.run.stats.jacobian_evals,
+            "restarts": s.run.restarts.restarts,
+            "switches_continued": s.run.restarts.continued,
         }))
         .context("cannot print the summary")?;
         outln!(out, "{text}");

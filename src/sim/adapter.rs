@@ -341,6 +341,18 @@ pub trait Integrator {
     fn mask_crossing(&mut self, c: usize, masked: bool);
     /// What the integrated evaluator's event conditions are.
     fn condition_table(&mut self) -> ConditionTable;
+    /// The residual `F(t, y, y')` of the implicit form (for the explicit one `y' - f(t, y)`) at
+    /// the given point with the current modes, into `out` (shape `[n_y]`).
+    fn residual_at(&mut self, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]);
+    /// The Newton iteration matrix `dF/dy + c dF/dy'` of [`residual_at`](Self::residual_at)'s
+    /// `F` at the given point with the current modes, dense column-major into `out` (shape
+    /// `[n_y * n_y]`).
+    fn iteration_matrix(&mut self, t: f64, y: &[f64], yp: &[f64], c: f64, out: &mut [f64]);
+    /// The `k`-th derivative of the interpolating polynomial of the last step at `t` (within
+    /// that step), into `out` (shape `[n_y]`).
+    fn interpolate(&self, t: f64, k: i32, out: &mut [f64]) -> Result<(), SolverError>;
+    /// The error weights of the last step, into `out` (shape `[n_y]`).
+    fn error_weights(&self, out: &mut [f64]) -> Result<(), SolverError>;
 }
 
 /// The event conditions of the evaluator an integrator drives (its numbering: continuous ones
@@ -390,6 +402,17 @@ pub trait Resume: Family + Sized {
         y: &[f64],
         t_next: f64,
     ) -> Result<(), SolverError>;
+    /// See [`Integrator::residual_at`].
+    fn residual_at(solver: &mut Solver<Self>, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]);
+    /// See [`Integrator::iteration_matrix`].
+    fn iteration_matrix(
+        solver: &mut Solver<Self>,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        c: f64,
+        out: &mut [f64],
+    );
 }
 
 impl Resume for IdaFamily<DaeAdapter<'_>> {
@@ -405,6 +428,23 @@ impl Resume for IdaFamily<DaeAdapter<'_>> {
         ida.reinit(t, y, &yp)?;
         super::run::traced_calc_ic(ida, t_next)
     }
+
+    fn residual_at(ida: &mut Solver<Self>, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let (m, inputs) = ida.system_mut().split();
+        inputs.at(t, y, yp, |ws, at| m.residual(ws, at, out));
+    }
+
+    fn iteration_matrix(
+        ida: &mut Solver<Self>,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        c: f64,
+        out: &mut [f64],
+    ) {
+        let (m, inputs) = ida.system_mut().split();
+        inputs.at(t, y, yp, |ws, at| m.jacobian_dense(ws, at, c, out));
+    }
 }
 
 impl Resume for CvodeFamily<OdeAdapter<'_>> {
@@ -415,6 +455,32 @@ impl Resume for CvodeFamily<OdeAdapter<'_>> {
 
     fn restart(cv: &mut Solver<Self>, t: f64, y: &[f64], _t_next: f64) -> Result<(), SolverError> {
         cv.reinit(t, y)
+    }
+
+    /// `y' - f(t, y)`.
+    fn residual_at(cv: &mut Solver<Self>, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let (m, inputs) = cv.system_mut().split();
+        inputs.at(t, y, &[], |ws, at| m.rhs(ws, at, out));
+        for (r, d) in out.iter_mut().zip(yp) {
+            *r = d - *r;
+        }
+    }
+
+    /// `c I - df/dy`.
+    fn iteration_matrix(
+        cv: &mut Solver<Self>,
+        t: f64,
+        y: &[f64],
+        _yp: &[f64],
+        c: f64,
+        out: &mut [f64],
+    ) {
+        let (m, inputs) = cv.system_mut().split();
+        inputs.at(t, y, &[], |ws, at| m.jacobian_dense(ws, at, out));
+        let n = y.len();
+        for (k, v) in out.iter_mut().enumerate() {
+            *v = if k % (n + 1) == 0 { c - *v } else { -*v };
+        }
     }
 }
 
@@ -511,5 +577,17 @@ where
     }
     fn condition_table(&mut self) -> ConditionTable {
         ConditionTable::of(self.system_mut().split().0)
+    }
+    fn residual_at(&mut self, t: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        F::residual_at(self, t, y, yp, out);
+    }
+    fn iteration_matrix(&mut self, t: f64, y: &[f64], yp: &[f64], c: f64, out: &mut [f64]) {
+        F::iteration_matrix(self, t, y, yp, c, out);
+    }
+    fn interpolate(&self, t: f64, k: i32, out: &mut [f64]) -> Result<(), SolverError> {
+        self.dky(t, k, out)
+    }
+    fn error_weights(&self, out: &mut [f64]) -> Result<(), SolverError> {
+        Solver::error_weights(self, out)
     }
 }

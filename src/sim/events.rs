@@ -22,6 +22,9 @@
 //!    make some `when` condition true (with the other such conditions free), and masked (its
 //!    root function reads as a constant) when none can, so a relation such as `tau < 0` in
 //!    `locked and tau < 0` does not stop the integrator while `locked` is false;
+//!    the integrator restarts where the switch of a condition the equations read makes the
+//!    residual jump, and integrates through a continuous switch (a kink) without a restart
+//!    ([`super::continuity`]; [`RestartPolicy::EverySwitch`] restarts at every one);
 //! 5. after a restart, a watched condition whose root function sits exactly on zero, or whose
 //!    held value disagrees with its sign, is settled by a probe step (SUNDIALS does not report a
 //!    function that leaves zero); a change it finds is a switch at this time (step 1 again).
@@ -32,12 +35,13 @@
 use fairway_solver::{SolverError, Stats};
 
 use super::adapter::{Adapted, ConditionTable, Integrator, Resume};
+use super::continuity::SwitchCheck;
 use super::error::{Chatter, SimError};
 use super::fault;
 use super::model::CompiledModel;
-use super::options::SimOptions;
+use super::options::{RestartPolicy, SimOptions};
 use super::record::Recorder;
-use super::result::EventRecord;
+use super::result::{EventRecord, RestartCounts};
 use super::watch::{ChatterWatch, ZenoWatch};
 use crate::eval::Compiled;
 use crate::expr::CmpOp;
@@ -144,6 +148,9 @@ pub(super) struct EventHandler<'m> {
     watch: Vec<Watch>,
     /// Statistics of the integrator segments before the last restart.
     total: Stats,
+    policy: RestartPolicy,
+    check: SwitchCheck,
+    counts: RestartCounts,
     // Scratch, sized once.
     yp: Vec<f64>,
     values: Vec<f64>,
@@ -188,6 +195,13 @@ impl<'m> EventHandler<'m> {
             fired_now: vec![false; n_events],
             watch: vec![BOTH; conds.n_continuous],
             total: Stats::default(),
+            policy: opts.restarts,
+            check: SwitchCheck::new(
+                model.slots().len(),
+                model.n_states(),
+                opts.algebraic_error_test || model.n_states() == model.slots().len(),
+            ),
+            counts: RestartCounts::default(),
             yp: vec![0.0; model.slots().len()],
             values: vec![0.0; model.dae().n_event_values()],
             outputs: vec![0.0; model.dae().n_outputs()],
@@ -341,9 +355,12 @@ impl<'m> EventHandler<'m> {
         for c in (0..n_cont).filter(|&c| crossed[c] != 0) {
             self.switched(c, t)?;
         }
-        // A model-read condition that switched changes the equations: restart on the new branch.
+        // A model-read condition that switched changes the equations: restart on the new branch
+        // unless the change is continuous at the run's resolution (module docs, step 3).
         let switched = (0..n_cont).any(|c| now[c] != held[c] && self.conds.read_by_model[c]);
-        if !restarted && (switched || on_zero) {
+        let jumps =
+            !restarted && !on_zero && switched && !self.continuous(integ, t, &held, &now)?;
+        if !restarted && (jumps || on_zero) {
             self.restart(integ, t, t_next)?;
             restarted = true;
         }
@@ -354,11 +371,34 @@ impl<'m> EventHandler<'m> {
         Ok(Instant { restarted, stop })
     }
 
+    /// Whether the switch from modes `held` to `now` at the root `t` is continuous, so the
+    /// integrator goes on without a restart (counted); `false` under
+    /// [`RestartPolicy::EverySwitch`] or when the switch cannot be judged.
+    fn continuous(
+        &mut self,
+        integ: &mut dyn Integrator,
+        t: f64,
+        held: &[bool],
+        now: &[bool],
+    ) -> Result<bool, LoopError> {
+        if self.policy == RestartPolicy::EverySwitch {
+            return Ok(false);
+        }
+        let jump = self.check.measure(integ, t, &self.yp, held, now)?;
+        let smooth = jump.is_some_and(|j| j.negligible());
+        if smooth {
+            self.counts.continued += 1;
+        }
+        Ok(smooth)
+    }
+
     /// Whether a crossing of continuous condition `c` exactly on zero must restart the
-    /// integrator: when the model's equations or outputs read it, or an event with an action
-    /// (`reinit`, `assign`, `stop`) reads it.
+    /// integrator: when an event with an action (`reinit`, `assign`, `stop`) reads it, or (under
+    /// [`RestartPolicy::EverySwitch`]) the model's equations or outputs read it. A model-read
+    /// condition is otherwise judged like any switch (`continuous`); one whose function stays
+    /// zero just ahead restarts in any case (SUNDIALS would refuse to go on).
     fn needs_restart_on_zero(&self, c: usize) -> bool {
-        self.conds.read_by_model[c]
+        (self.policy == RestartPolicy::EverySwitch && self.conds.read_by_model[c])
             || self
                 .event_relations
                 .iter()
@@ -592,6 +632,7 @@ impl<'m> EventHandler<'m> {
         t_next: f64,
     ) -> Result<(), LoopError> {
         add_stats(&mut self.total, &integ.stats());
+        self.counts.restarts += 1;
         integ.restart(t, y, t_next)?;
         Ok(())
     }
@@ -739,14 +780,14 @@ impl<'m> EventHandler<'m> {
         Ok((changed && !initial).then_some(crossed))
     }
 
-    /// The event log, the event that stopped the run (if any) and the statistics summed over
-    /// every integrator segment, the current one included.
+    /// The event log, the event that stopped the run (if any), the statistics summed over
+    /// every integrator segment, the current one included, and the restart counts.
     pub(super) fn finish(
         mut self,
         integ: &mut dyn Integrator,
-    ) -> (Vec<EventRecord>, Option<String>, Stats) {
+    ) -> (Vec<EventRecord>, Option<String>, Stats, RestartCounts) {
         add_stats(&mut self.total, &integ.stats());
-        (self.events, self.stopped_by, self.total)
+        (self.events, self.stopped_by, self.total, self.counts)
     }
 }
 

@@ -6,6 +6,8 @@
 //! solver ([`linear_solver`]).
 
 pub mod adapter;
+mod continuity;
+mod dense_lu;
 pub mod error;
 mod events;
 mod fault;
@@ -29,11 +31,11 @@ pub use linear_solver::LinearSolverChoice;
 pub use linearize::{Linearization, LinearizeError, Mode};
 pub use model::{CompiledModel, DiscreteInfo, EventInfo};
 pub use options::{
-    OptionsError, OutputSchedule, OutputTimes, SimOptions, SolverChoice, VarSelection,
-    DEFAULT_MAX_ROWS,
+    OptionsError, OutputSchedule, OutputTimes, RestartPolicy, SimOptions, SolverChoice,
+    VarSelection, DEFAULT_MAX_ROWS,
 };
 pub use params::{ParamSet, ParamSetError};
 pub use record::{Discard, MemorySink, RecordError, RunSummary, Sink};
-pub use result::{EventRecord, SimResult};
+pub use result::{EventRecord, RestartCounts, SimResult};
 pub use run::{simulate, simulate_from, simulate_from_into, simulate_into};
 pub use session::Session;

@@ -1,5 +1,7 @@
 //! Simulation settings, and why a set of them (with a parameter vector) cannot run.
 
+use std::sync::atomic::{AtomicU8, Ordering};
+
 use thiserror::Error;
 
 use super::linear_solver::LinearSolverChoice;
@@ -73,6 +75,40 @@ pub enum VarSelection {
 /// small enough that a mistyped `--interval 1e-9` is refused instead of filling the disk.
 pub const DEFAULT_MAX_ROWS: u64 = 1_000_000;
 
+/// When the integrator restarts at a switch of an event-guarded `if` (a held branch whose
+/// condition crossed) that no event acts on. Events that `reinit` or `assign` always restart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RestartPolicy {
+    /// Only where the switch makes the residual jump at the run's resolution; a continuous
+    /// switch (a kink: a torque that starts to rise, a contact force growing from zero) is
+    /// integrated through (the measure is in `sim::continuity`, docs/model-format.md,
+    /// "Events").
+    #[default]
+    AtDiscontinuities = 0,
+    /// At every switch the equations read, continuous or not (what Modelica tools do).
+    EverySwitch = 1,
+}
+
+/// The policy [`SimOptions::default`] starts with (`--restarts` sets it for a whole command).
+static PROCESS_RESTARTS: AtomicU8 = AtomicU8::new(0);
+
+impl RestartPolicy {
+    /// Makes `self` the policy of every [`SimOptions::default`] made from now on in this
+    /// process (the command line's `--restarts`, which reaches the golf models' runs too).
+    pub fn set_process_default(self) {
+        PROCESS_RESTARTS.store(self as u8, Ordering::Relaxed);
+    }
+
+    /// The policy [`set_process_default`](Self::set_process_default) chose, else
+    /// [`AtDiscontinuities`](Self::AtDiscontinuities).
+    pub fn process_default() -> Self {
+        match PROCESS_RESTARTS.load(Ordering::Relaxed) {
+            1 => Self::EverySwitch,
+            _ => Self::AtDiscontinuities,
+        }
+    }
+}
+
 /// Settings of one simulation.
 #[derive(Clone, Debug)]
 pub struct SimOptions {
@@ -108,6 +144,9 @@ pub struct SimOptions {
     /// accelerations or constraint forces that vary fast (the golfer: 3.2x fewer steps, same
     /// results to 1e-8). No effect on CVODE.
     pub algebraic_error_test: bool,
+    /// When the integrator restarts at a switch of an event-guarded `if` that no event acts on
+    /// (see [`RestartPolicy`]).
+    pub restarts: RestartPolicy,
     /// The recorded variables.
     pub vars: VarSelection,
     /// Most rows a simulation may record (the start, each output time, two per event): a run
@@ -137,6 +176,7 @@ impl Default for SimOptions {
             max_steps: 100_000,
             initial_step: None,
             algebraic_error_test: true,
+            restarts: RestartPolicy::process_default(),
             vars: VarSelection::All,
             max_rows: DEFAULT_MAX_ROWS,
             allow_nonfinite: false,

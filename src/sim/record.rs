@@ -16,7 +16,7 @@ use super::adapter::Integrator;
 use super::error::SimError;
 use super::model::CompiledModel;
 use super::options::SimOptions;
-use super::result::EventRecord;
+use super::result::{EventRecord, RestartCounts};
 
 /// A sink could not take a row (a full disk, a closed pipe).
 #[derive(Debug, Error)]
@@ -96,6 +96,8 @@ pub struct RunSummary {
     pub events: Vec<EventRecord>,
     /// Integrator statistics summed over the whole run (restarts included).
     pub stats: Stats,
+    /// Restarts and switches integrated through.
+    pub restarts: RestartCounts,
     /// The integrator used.
     pub solver: &'static str,
     /// The event that stopped the run early, if any.

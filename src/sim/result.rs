@@ -11,6 +11,18 @@ pub struct EventRecord {
     pub name: String,
 }
 
+/// How often the event loop restarted the integrator, and how often it went on over a switch.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RestartCounts {
+    /// Re-initialisations of the integrator after the start: at events whose actions changed
+    /// something, at switches that make the residual jump, after a probe step that settles a
+    /// condition, and where a root function's masking changed.
+    pub restarts: u64,
+    /// Switches of conditions the equations read that were continuous at the run's resolution
+    /// and integrated through without a restart ([`RestartPolicy`](super::RestartPolicy)).
+    pub continued: u64,
+}
+
 /// Recorded trajectories and what the integrator did.
 #[derive(Clone, Debug)]
 pub struct SimResult {
@@ -24,6 +36,8 @@ pub struct SimResult {
     pub events: Vec<EventRecord>,
     /// Integrator statistics summed over the whole run (restarts included).
     pub stats: Stats,
+    /// Restarts and switches integrated through.
+    pub restarts: RestartCounts,
     /// The integrator used.
     pub solver: &'static str,
     /// The event that stopped the run early, if any.

@@ -71,6 +71,7 @@ pub(super) fn memory_result(sink: MemorySink, run: RunSummary) -> SimResult {
         rows: sink.rows,
         events: run.events,
         stats: run.stats,
+        restarts: run.restarts,
         solver: run.solver,
         stopped_by: run.stopped_by,
     }
@@ -362,7 +363,7 @@ fn run_loop(
             }
         }
     }
-    let (events, stopped_by, stats) = handler.finish(integ);
+    let (events, stopped_by, stats, restarts) = handler.finish(integ);
     Ok(RunSummary {
         all_names: model.vars().as_slice().to_vec(),
         final_values: Vec::new(),
@@ -370,6 +371,7 @@ fn run_loop(
         rows: 0,
         events,
         stats,
+        restarts,
         solver,
         stopped_by,
     })

@@ -58,6 +58,7 @@ impl<S: OdeSystem> sealed::Api for CvodeFamily<S> {
         set_no_inactive_root_warn: named!(CVodeSetNoInactiveRootWarn),
         get_root_info: named!(CVodeGetRootInfo),
         get_dky: named!(CVodeGetDky),
+        get_err_weights: named!(CVodeGetErrWeights),
         counters: [
             sys::CVodeGetNumSteps,
             sys::CVodeGetNumRhsEvals,

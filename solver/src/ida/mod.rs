@@ -63,6 +63,7 @@ impl<S: DaeSystem> sealed::Api for IdaFamily<S> {
         set_no_inactive_root_warn: named!(IDASetNoInactiveRootWarn),
         get_root_info: named!(IDAGetRootInfo),
         get_dky: named!(IDAGetDky),
+        get_err_weights: named!(IDAGetErrWeights),
         counters: [
             sys::IDAGetNumSteps,
             sys::IDAGetNumResEvals,
