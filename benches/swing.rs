@@ -21,20 +21,20 @@ use fairway::golf::swing::{table1, SwingModel};
 use fairway::sim::RestartPolicy;
 
 /// Each case: its name, the backend, and where the integrator restarts (the default restarts
-/// only at switches that make the residual jump; `native_every_switch` is the same native
-/// swing restarting at every switch, as the engine did before, for the comparison of
-/// docs/performance.md, "Restarts only at discontinuities").
+/// at every switch; `native_at_discontinuities` is the same native swing restarting only at
+/// switches that make the residual jump, for the comparison of docs/performance.md,
+/// "Restarts only at discontinuities").
 const CASES: [(&str, Backend, RestartPolicy); 3] = [
-    ("native", Backend::Native, RestartPolicy::AtDiscontinuities),
+    ("native", Backend::Native, RestartPolicy::EverySwitch),
     (
-        "native_every_switch",
+        "native_at_discontinuities",
         Backend::Native,
-        RestartPolicy::EverySwitch,
+        RestartPolicy::AtDiscontinuities,
     ),
     (
         "interpreter",
         Backend::Interpreter,
-        RestartPolicy::AtDiscontinuities,
+        RestartPolicy::EverySwitch,
     ),
 ];
 
@@ -95,7 +95,7 @@ fn swing(c: &mut Criterion) {
                     )
                 })
             });
-            RestartPolicy::AtDiscontinuities.set_process_default();
+            RestartPolicy::EverySwitch.set_process_default();
         }
     }
     // File to first step (the native backend's machine code is made in the background, so this

@@ -174,8 +174,16 @@ fn the_flexible_swing_beside_the_rigid_one() {
     // comes down onto it with this club, docs/golf-model.md section 13).
     let club_loss = rigid.series("club.W_loss").expect("club.W_loss");
     assert!(club_loss.iter().all(|&w| w == 0.0));
+    // The turf's work at the end of the metrics' window is all it takes: the sole has left it
+    // by then, and W_turf stays constant to the integrator's error (atol 1e-10 J: the BDF
+    // history of the lift-off, integrated through without a restart, moves it by ~1e-11 J).
     let turf = rigid.series("W_turf").expect("W_turf");
-    assert_eq!(r.club_loss_j, turf[turf.len() - 1]);
+    assert!(
+        (r.club_loss_j - turf[turf.len() - 1]).abs() < 1e-9,
+        "{} against {}",
+        r.club_loss_j,
+        turf[turf.len() - 1]
+    );
 }
 
 /// States and unknowns (states + algebraic) the flexible golfer gives IDA.

@@ -1,7 +1,7 @@
-//! The integrator restarts only where a switch makes the model discontinuous
-//! (`RestartPolicy::AtDiscontinuities`, the default; `sim::continuity` measures each switch in
-//! the units of the integrator's error test), and the answers are those of restarting at every
-//! switch (`RestartPolicy::EverySwitch`).
+//! With `RestartPolicy::AtDiscontinuities` the integrator restarts only where a switch makes
+//! the model discontinuous (`sim::continuity` measures each switch in the units of the
+//! integrator's error test), and the answers are those of restarting at every switch
+//! (`RestartPolicy::EverySwitch`, the default).
 //!
 //! Three problems:
 //! - `tests/models/soft_ground.toml`: a mass bouncing on ground whose force grows as the square
@@ -23,7 +23,7 @@ const G: f64 = 9.81;
 
 fn run(rel: &str, solver: SolverChoice, restarts: RestartPolicy) -> SimResult {
     let (_, model) = common::compile(rel);
-    // Set explicitly: the golfer test below changes the process default for its second swing.
+    // Set explicitly: the golfer test below changes the process default for its first swing.
     let opts = SimOptions {
         solver,
         restarts,
@@ -121,7 +121,6 @@ fn the_golfer_swings_the_same_with_fewer_jacobians() {
         .expect("the swing runs");
     RestartPolicy::EverySwitch.set_process_default();
     let every = model.simulate(&file, 1.1, 1e-3, &model.params());
-    RestartPolicy::AtDiscontinuities.set_process_default();
     let every = every.expect("the swing runs");
     let (s, e) = (&smooth.result, &every.result);
     // Every switch of the swing is continuous at the switch (measured: at most 2e-6 of one

@@ -14,9 +14,12 @@
 //! restarts. With `ΔF = F_new − F_old` the change of the residual when the modes flip at one
 //! point, and `M(c) = ∂F/∂y + c ∂F/∂y'` the Newton iteration matrix, `M(c)⁻¹ ΔF` is how far the
 //! solution moves because of the switch when the integrator steps `1/c` on:
-//! - **at the switch**, `c = 1/h` with `h` the last step: the correction the next step's Newton
-//!   iteration would have to make for the jump itself (for an ODE, `h Δf`; for an algebraic
-//!   unknown, its jump);
+//! - **at the switch**, `c = 1/h`: the correction a step of size `h` would have to make for
+//!   the jump itself (for an ODE, `h Δf`; for an algebraic unknown, its jump). `h` is the
+//!   largest of the last steps at the run's switches so far, not only the last one: a jump in `y'` stays in the
+//!   integrator's history for the next few steps while the step grows back, and the last step
+//!   may be tiny (right after another switch, or in a sliding mode, where a jump would look
+//!   negligible over it);
 //! - **over the step past it**: the integrator located the root inside a step it had already
 //!   taken to `t_n` on the old branch; on the differential unknowns, the old branch's error over
 //!   that piece `s = t_n − t_root` is about `(s/2) Δy'` for a kink (the difference grows from 0)
@@ -58,6 +61,8 @@ impl Jump {
 /// Measures switches; buffers sized once per run.
 pub(super) struct SwitchCheck {
     n: usize,
+    /// The largest last step seen at a switch so far, s.
+    largest_step: f64,
     /// The unknowns the error test counts (all states; the algebraic unknowns unless the run
     /// leaves them out of it).
     counted: Vec<bool>,
@@ -77,6 +82,7 @@ impl SwitchCheck {
     pub(super) fn new(n: usize, n_states: usize, algebraic_counted: bool) -> Self {
         Self {
             n,
+            largest_step: 0.0,
             counted: (0..n).map(|i| i < n_states || algebraic_counted).collect(),
             differential: (0..n).map(|i| i < n_states).collect(),
             weights: vec![0.0; n],
@@ -100,10 +106,12 @@ impl SwitchCheck {
         now: &[bool],
     ) -> Result<Option<Jump>, SolverError> {
         let stats = integ.stats();
-        let h = stats.last_step.abs();
-        if stats.steps == 0 || h == 0.0 || !h.is_finite() {
+        let last = stats.last_step.abs();
+        if stats.steps == 0 || last == 0.0 || !last.is_finite() {
             return Ok(None);
         }
+        self.largest_step = self.largest_step.max(last);
+        let h = self.largest_step;
         integ.error_weights(&mut self.weights)?;
         self.y.copy_from_slice(integ.state());
         self.yp.copy_from_slice(yp);
@@ -113,7 +121,7 @@ impl SwitchCheck {
         };
         let tn = stats.current_time;
         let s = (tn - t).abs();
-        let over_step = if s > 100.0 * f64::EPSILON * (t.abs() + h) {
+        let over_step = if s > 100.0 * f64::EPSILON * (t.abs() + last) {
             integ.interpolate(tn, 0, &mut self.y)?;
             integ.interpolate(tn, 1, &mut self.yp)?;
             match self.correction(integ, tn, 2.0 / s, held, now, Counted::Differential) {

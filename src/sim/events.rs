@@ -24,7 +24,8 @@
 //!    `locked and tau < 0` does not stop the integrator while `locked` is false;
 //!    the integrator restarts where the switch of a condition the equations read makes the
 //!    residual jump, and integrates through a continuous switch (a kink) without a restart
-//!    ([`super::continuity`]; [`RestartPolicy::EverySwitch`] restarts at every one);
+//!    ([`super::continuity`]) under [`RestartPolicy::AtDiscontinuities`]; the default,
+//!    [`RestartPolicy::EverySwitch`], restarts at every one;
 //! 5. after a restart, a watched condition whose root function sits exactly on zero, or whose
 //!    held value disagrees with its sign, is settled by a probe step (SUNDIALS does not report a
 //!    function that leaves zero); a change it finds is a switch at this time (step 1 again).
@@ -245,10 +246,12 @@ impl<'m> EventHandler<'m> {
             .map(|c| which.get(self.conds.n_user_roots + c).copied().unwrap_or(0))
             .collect();
         let mut restarted = false;
+        let mut switched = false;
         let mut stop = false;
         for _ in 0..MAX_SETTLE_ROUNDS {
             let step = self.instant(integ, t, &crossed, t_next)?;
             restarted |= step.restarted;
+            switched |= step.switched;
             stop |= step.stop;
             if stop || !step.restarted {
                 break;
@@ -261,7 +264,9 @@ impl<'m> EventHandler<'m> {
         for e in &self.events[logged..] {
             rec.event(e)?;
         }
-        if restarted {
+        // The state after the instant (new values, or the new branch of a switch integrated
+        // through: the outputs may have a kink there, never a jump).
+        if restarted || switched {
             rec.record(integ)?;
         }
         Ok(if stop || last {
@@ -358,8 +363,10 @@ impl<'m> EventHandler<'m> {
         // A model-read condition that switched changes the equations: restart on the new branch
         // unless the change is continuous at the run's resolution (module docs, step 3).
         let switched = (0..n_cont).any(|c| now[c] != held[c] && self.conds.read_by_model[c]);
-        let jumps =
-            !restarted && !on_zero && switched && !self.continuous(integ, t, &held, &now)?;
+        let jumps = !restarted
+            && !on_zero
+            && switched
+            && (!self.continuous(integ, t, &held, &now)? || self.on_new_switch(integ, crossed));
         if !restarted && (jumps || on_zero) {
             self.restart(integ, t, t_next)?;
             restarted = true;
@@ -368,7 +375,11 @@ impl<'m> EventHandler<'m> {
             self.restart(integ, t, t_next)?;
             restarted = true;
         }
-        Ok(Instant { restarted, stop })
+        Ok(Instant {
+            restarted,
+            switched,
+            stop,
+        })
     }
 
     /// Whether the switch from modes `held` to `now` at the root `t` is continuous, so the
@@ -392,13 +403,23 @@ impl<'m> EventHandler<'m> {
         Ok(smooth)
     }
 
+    /// Whether a crossed condition's root function is exactly zero on the new branch (an `if`
+    /// whose branch holds its own condition on the switch, such as a torque that the new branch
+    /// makes zero): SUNDIALS would refuse to go on from there, so the switch restarts and the
+    /// probe step after it decides (step 5 of the module docs).
+    fn on_new_switch(&mut self, integ: &mut dyn Integrator, crossed: &[i32]) -> bool {
+        integ.roots(&self.yp, &mut self.roots);
+        let off = self.conds.n_user_roots;
+        (0..crossed.len()).any(|c| crossed[c] != 0 && self.roots[off + c] == 0.0)
+    }
+
     /// Whether a crossing of continuous condition `c` exactly on zero must restart the
-    /// integrator: when an event with an action (`reinit`, `assign`, `stop`) reads it, or (under
-    /// [`RestartPolicy::EverySwitch`]) the model's equations or outputs read it. A model-read
-    /// condition is otherwise judged like any switch (`continuous`); one whose function stays
-    /// zero just ahead restarts in any case (SUNDIALS would refuse to go on).
+    /// integrator: when the model's equations or outputs read it (a root function exactly on
+    /// zero at a switch of the equations is where round-off can keep re-arming it: the restart
+    /// and its probe step decide, step 5 of the module docs), or an event with an action
+    /// (`reinit`, `assign`, `stop`) reads it.
     fn needs_restart_on_zero(&self, c: usize) -> bool {
-        (self.policy == RestartPolicy::EverySwitch && self.conds.read_by_model[c])
+        self.conds.read_by_model[c]
             || self
                 .event_relations
                 .iter()
@@ -794,6 +815,8 @@ impl<'m> EventHandler<'m> {
 /// What one instant did.
 struct Instant {
     restarted: bool,
+    /// A condition the equations read switched (with or without a restart).
+    switched: bool,
     stop: bool,
 }
 

@@ -28,7 +28,8 @@ pub struct RestartCounts {
 pub struct SimResult {
     /// Names of the recorded variables (columns of `rows`).
     pub names: Vec<String>,
-    /// Recorded times, s (an event appears twice: before and after its actions).
+    /// Recorded times, s (an event, or a switch of a held `if`, appears twice: before and
+    /// after it).
     pub times: Vec<f64>,
     /// `rows[k][j]` is variable `names[j]` at `times[k]`.
     pub rows: Vec<Vec<f64>>,
