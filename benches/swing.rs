@@ -21,9 +21,9 @@ use fairway::golf::swing::{table1, SwingModel};
 use fairway::sim::RestartPolicy;
 
 /// Each case: its name, the backend, and where the integrator restarts (the default restarts
-/// at every switch; `native_at_discontinuities` is the same native swing restarting only at
-/// switches that make the residual jump, for the comparison of docs/performance.md,
-/// "Restarts only at discontinuities").
+/// only at switches that make the residual jump; `native_every_switch` is the same native
+/// swing restarting at every switch, for the comparison of docs/performance.md, "Restarts only
+/// at discontinuities").
 const CASES: [(&str, Backend, RestartPolicy); 3] = [
     ("native", Backend::Native, RestartPolicy::EverySwitch),
     (
@@ -95,7 +95,7 @@ fn swing(c: &mut Criterion) {
                     )
                 })
             });
-            RestartPolicy::EverySwitch.set_process_default();
+            RestartPolicy::AtDiscontinuities.set_process_default();
         }
     }
     // File to first step (the native backend's machine code is made in the background, so this

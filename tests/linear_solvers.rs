@@ -10,7 +10,7 @@ mod common;
 #[path = "common/ladder.rs"]
 mod ladder;
 
-use common::compile;
+use common::{compile, tolerance_units};
 use fairway::format::Loader;
 use fairway::golf::swing::{self, club_algebraic_atol, SwingModel};
 use fairway::pipeline::compile_file;
@@ -23,41 +23,6 @@ const SOLVERS: [LinearSolverChoice; 3] = [
     LinearSolverChoice::Band,
     LinearSolverChoice::Sparse,
 ];
-
-/// Largest difference of the named variables between two runs at the times both recorded
-/// (the output times; event times move with round-off and are skipped; at a time recorded twice,
-/// before and after an event, the later row), in units of the tolerance scale
-/// `rtol |a| + atol`, or with `by_peak` `rtol max|a| + atol` (for variables that cross zero,
-/// whose error follows their size over the run, not at the crossing).
-fn tolerance_units(
-    a: &SimResult,
-    b: &SimResult,
-    names: &[&str],
-    (rtol, atol): (f64, f64),
-    by_peak: bool,
-) -> f64 {
-    let last_row = |r: &SimResult, t: f64| r.times.iter().rposition(|&x| x == t);
-    let mut worst: f64 = 0.0;
-    let mut compared = 0;
-    for name in names {
-        let (ja, jb) = (
-            a.column(name).expect("recorded"),
-            b.column(name).expect("recorded"),
-        );
-        let peak = a.rows.iter().map(|r| r[ja].abs()).fold(0.0, f64::max);
-        for &t in &a.times {
-            let (Some(ia), Some(ib)) = (last_row(a, t), last_row(b, t)) else {
-                continue;
-            };
-            let (x, y) = (a.rows[ia][ja], b.rows[ib][jb]);
-            let size = if by_peak { peak } else { x.abs() };
-            worst = worst.max((x - y).abs() / (rtol * size + atol));
-            compared += 1;
-        }
-    }
-    assert!(compared > 0, "no common output times");
-    worst
-}
 
 #[test]
 fn robertson_through_ida_with_each_linear_solver() {
@@ -151,36 +116,46 @@ fn golfer_table1_swing_with_each_linear_solver() {
         .overrides(&timings, &golfer.params())
         .expect("overrides")
         .values();
-    let runs: Vec<SimResult> = SOLVERS
-        .iter()
-        .map(|&ls| {
-            // The swing's own settings (golf::swing): rtol 1e-8, atol 1e-10, the club's
-            // algebraic tolerances, no error test on the torn accelerations.
-            let opts = SimOptions {
-                t_end: 1.1,
-                rtol: 1e-8,
-                atol: 1e-10,
-                atol_of: club_algebraic_atol(model, "club."),
-                output: OutputTimes::Interval(1e-3),
-                algebraic_error_test: false,
-                linear_solver: ls,
-                ..SimOptions::default()
-            };
-            simulate(model, &p, &opts).expect("the swing simulates")
-        })
-        .collect();
+    // The swing's own settings (golf::swing): rtol 1e-8, atol 1e-10, the club's algebraic
+    // tolerances, no error test on the torn accelerations.
+    let run = |ls: LinearSolverChoice, (rtol, atol): (f64, f64)| {
+        let opts = SimOptions {
+            t_end: 1.1,
+            rtol,
+            atol,
+            atol_of: club_algebraic_atol(model, "club."),
+            output: OutputTimes::Interval(1e-3),
+            algebraic_error_test: false,
+            linear_solver: ls,
+            ..SimOptions::default()
+        };
+        simulate(model, &p, &opts).expect("the swing simulates")
+    };
+    let runs: Vec<SimResult> = SOLVERS.iter().map(|&ls| run(ls, (1e-8, 1e-10))).collect();
+    // A reference a thousand times tighter (rtol 1e-11; IDA's initialisation fails at 1e-12).
+    let reference = run(LinearSolverChoice::Dense, (1e-11, 1e-13));
     let states: Vec<String> = swing::JOINTS
         .iter()
         .flat_map(|j| [format!("j_{j}.q"), format!("j_{j}.qd")])
         .collect();
     let names: Vec<&str> = states.iter().map(String::as_str).collect();
+    // The global error of an rtol 1e-8 swing, in tolerance units of each variable's peak (up to
+    // 30 rad/s): measured 126-297 units against the reference, with either restart policy
+    // (docs/performance.md, "Restarts only at discontinuities"), since errors accumulate over
+    // some 4,000 steps and the turf's and the generators' switches. Every solver's run must
+    // carry no more than twice that; two runs whose round-off differs then differ by at most
+    // the sum of their errors.
+    for (ls, r) in SOLVERS.iter().zip(&runs) {
+        let e = tolerance_units(&reference, r, &names, (1e-8, 1e-10), true);
+        assert!(
+            e < 600.0,
+            "{}: {e} tolerance units from the reference",
+            ls.name()
+        );
+    }
     for (ls, r) in SOLVERS.iter().zip(&runs).skip(1) {
-        // Through its generator switches the swing restarts IDA a few dozen times; round-off
-        // moves steps, and the joint angles and rates then differ by the global error of an
-        // rtol 1e-8 integration, which follows each variable's size over the swing (up to
-        // 30 rad/s): within 10 tolerance units of its peak.
         let w = tolerance_units(&runs[0], r, &names, (1e-8, 1e-10), true);
-        assert!(w < 10.0, "{}: {w} tolerance units from dense", ls.name());
+        assert!(w < 1200.0, "{}: {w} tolerance units from dense", ls.name());
         let (a, b) = (runs[0].stats.steps as f64, r.stats.steps as f64);
         assert!(
             (a - b).abs() < 0.02 * a,

@@ -1,7 +1,7 @@
-//! With `RestartPolicy::AtDiscontinuities` the integrator restarts only where a switch makes
-//! the model discontinuous (`sim::continuity` measures each switch in the units of the
-//! integrator's error test), and the answers are those of restarting at every switch
-//! (`RestartPolicy::EverySwitch`, the default).
+//! With `RestartPolicy::AtDiscontinuities` (the default) the integrator restarts only where a
+//! switch makes the model discontinuous (`sim::continuity` measures each switch in the units
+//! of the integrator's error test), and the answers are those of restarting at every switch
+//! (`RestartPolicy::EverySwitch`).
 //!
 //! Three problems:
 //! - `tests/models/soft_ground.toml`: a mass bouncing on ground whose force grows as the square
@@ -16,14 +16,16 @@
 
 mod common;
 
-use fairway::golf::swing::{table1, SwingModel};
-use fairway::sim::{simulate, OutputTimes, RestartPolicy, SimOptions, SimResult, SolverChoice};
+use fairway::golf::swing::{self, club_algebraic_atol, table1, SwingModel};
+use fairway::sim::{
+    simulate, LinearSolverChoice, OutputTimes, RestartPolicy, SimOptions, SimResult, SolverChoice,
+};
 
 const G: f64 = 9.81;
 
 fn run(rel: &str, solver: SolverChoice, restarts: RestartPolicy) -> SimResult {
     let (_, model) = common::compile(rel);
-    // Set explicitly: the golfer test below changes the process default for its first swing.
+    // Set explicitly: the golfer test below changes the process default for its second swing.
     let opts = SimOptions {
         solver,
         restarts,
@@ -121,6 +123,7 @@ fn the_golfer_swings_the_same_with_fewer_jacobians() {
         .expect("the swing runs");
     RestartPolicy::EverySwitch.set_process_default();
     let every = model.simulate(&file, 1.1, 1e-3, &model.params());
+    RestartPolicy::AtDiscontinuities.set_process_default();
     let every = every.expect("the swing runs");
     let (s, e) = (&smooth.result, &every.result);
     // Every switch of the swing is continuous at the switch (measured: at most 2e-6 of one
@@ -144,4 +147,62 @@ fn the_golfer_swings_the_same_with_fewer_jacobians() {
         every.metrics.peak_speed_mps,
         1e-6,
     );
+}
+
+/// The measurement behind docs/performance.md, "Restarts only at discontinuities": the rigid
+/// swing's joint states at rtol 1e-8, 1e-9, 1e-10 with each policy and with dense and sparse
+/// LU, against a reference at rtol 1e-11, in tolerance units (`rtol · peak + atol`). It prints
+/// the table and asserts nothing beyond the runs succeeding (a measurement, run with
+/// `cargo test --release --test switch_restarts -- --ignored --nocapture`).
+#[test]
+#[ignore = "a measurement: 13 swings, about 15 s in release"]
+fn accuracy_against_a_tight_reference() {
+    let golfer = SwingModel::builtin().expect("golfer compiles");
+    let model = golfer.compiled();
+    let file = swing::table1().expect("table1 reads");
+    let timings = file.timings(golfer.tau_deact()).expect("timings");
+    let p = golfer
+        .overrides(&timings, &golfer.params())
+        .expect("overrides")
+        .values();
+    let run = |rtol: f64, atol: f64, pol: RestartPolicy, ls: LinearSolverChoice| {
+        let opts = SimOptions {
+            t_end: 1.1,
+            rtol,
+            atol,
+            atol_of: club_algebraic_atol(model, "club."),
+            output: OutputTimes::Interval(1e-3),
+            algebraic_error_test: false,
+            linear_solver: ls,
+            restarts: pol,
+            ..SimOptions::default()
+        };
+        simulate(model, &p, &opts).expect("the swing simulates")
+    };
+    let states: Vec<String> = swing::JOINTS
+        .iter()
+        .flat_map(|j| [format!("j_{j}.q"), format!("j_{j}.qd")])
+        .collect();
+    let names: Vec<&str> = states.iter().map(String::as_str).collect();
+    let reference = run(
+        1e-11,
+        1e-13,
+        RestartPolicy::EverySwitch,
+        LinearSolverChoice::Dense,
+    );
+    for (rtol, atol) in [(1e-8, 1e-10), (1e-9, 1e-11), (1e-10, 1e-12)] {
+        for pol in [RestartPolicy::EverySwitch, RestartPolicy::AtDiscontinuities] {
+            let rs: Vec<SimResult> = [LinearSolverChoice::Dense, LinearSolverChoice::Sparse]
+                .iter()
+                .map(|&ls| run(rtol, atol, pol, ls))
+                .collect();
+            let e: Vec<f64> = rs
+                .iter()
+                .map(|r| common::tolerance_units(&reference, r, &names, (rtol, atol), true))
+                .collect();
+            let spread = common::tolerance_units(&rs[0], &rs[1], &names, (rtol, atol), true);
+            println!("rtol {rtol:e} {pol:?}: err vs ref dense {:.1} sparse {:.1} units; dense-sparse {:.1}; steps {} {} jac {} {} restarts {:?} {:?}",
+                e[0], e[1], spread, rs[0].stats.steps, rs[1].stats.steps, rs[0].stats.jacobian_evals, rs[1].stats.jacobian_evals, rs[0].restarts, rs[1].restarts);
+        }
+    }
 }

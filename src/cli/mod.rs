@@ -39,9 +39,9 @@ pub struct Cli {
     #[arg(long, global = true, value_enum, default_value_t = BackendArg::Native)]
     backend: BackendArg,
     /// Where the integrator restarts at a switch of an event-guarded `if` that no event acts
-    /// on: at every switch the equations read, or only where the switch makes the residual
-    /// jump at the run's tolerances (a continuous switch, a kink, is integrated through).
-    #[arg(long, global = true, value_enum, default_value_t = RestartsArg::EverySwitch)]
+    /// on: only where the switch makes the residual jump at the run's tolerances (a continuous
+    /// switch, a kink, is integrated through), or at every switch the equations read.
+    #[arg(long, global = true, value_enum, default_value_t = RestartsArg::AtDiscontinuities)]
     restarts: RestartsArg,
     #[command(subcommand)]
     command: Command,

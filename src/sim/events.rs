@@ -24,8 +24,7 @@
 //!    `locked and tau < 0` does not stop the integrator while `locked` is false;
 //!    the integrator restarts where the switch of a condition the equations read makes the
 //!    residual jump, and integrates through a continuous switch (a kink) without a restart
-//!    ([`super::continuity`]) under [`RestartPolicy::AtDiscontinuities`]; the default,
-//!    [`RestartPolicy::EverySwitch`], restarts at every one;
+//!    ([`super::continuity`]; [`RestartPolicy::EverySwitch`] restarts at every one);
 //! 5. after a restart, a watched condition whose root function sits exactly on zero, or whose
 //!    held value disagrees with its sign, is settled by a probe step (SUNDIALS does not report a
 //!    function that leaves zero); a change it finds is a switch at this time (step 1 again).

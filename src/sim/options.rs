@@ -82,18 +82,16 @@ pub enum RestartPolicy {
     /// Only where the switch makes the residual jump at the run's resolution; a continuous
     /// switch (a kink: a torque that starts to rise, a contact force growing from zero) is
     /// integrated through (the measure is in `sim::continuity`, docs/model-format.md,
-    /// "Restarts at switches"). Not the default yet: two runs of the golfer that differ only
-    /// in round-off (dense against sparse LU) decide some switches differently and end up
-    /// about 150 tolerance units apart, against fewer than 10 with restarts at every switch
-    /// (docs/performance.md, "Restarts only at discontinuities").
+    /// "Restarts at switches"; its accuracy against restarting everywhere: docs/performance.md,
+    /// "Restarts only at discontinuities").
+    #[default]
     AtDiscontinuities = 0,
     /// At every switch the equations read, continuous or not (what Modelica tools do).
-    #[default]
     EverySwitch = 1,
 }
 
 /// The policy [`SimOptions::default`] starts with (`--restarts` sets it for a whole command).
-static PROCESS_RESTARTS: AtomicU8 = AtomicU8::new(RestartPolicy::EverySwitch as u8);
+static PROCESS_RESTARTS: AtomicU8 = AtomicU8::new(RestartPolicy::AtDiscontinuities as u8);
 
 impl RestartPolicy {
     /// Makes `self` the policy of every [`SimOptions::default`] made from now on in this
@@ -103,11 +101,11 @@ impl RestartPolicy {
     }
 
     /// The policy [`set_process_default`](Self::set_process_default) chose, else
-    /// [`EverySwitch`](Self::EverySwitch).
+    /// [`AtDiscontinuities`](Self::AtDiscontinuities).
     pub fn process_default() -> Self {
         match PROCESS_RESTARTS.load(Ordering::Relaxed) {
-            0 => Self::AtDiscontinuities,
-            _ => Self::EverySwitch,
+            1 => Self::EverySwitch,
+            _ => Self::AtDiscontinuities,
         }
     }
 }

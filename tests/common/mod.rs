@@ -127,3 +127,38 @@ pub fn assert_joint_ranges(s: &Swing) {
         );
     }
 }
+
+/// Largest difference of the named variables between two runs at the times both recorded
+/// (the output times; event times move with round-off and are skipped; at a time recorded twice,
+/// before and after an event, the later row), in units of the tolerance scale
+/// `rtol |a| + atol`, or with `by_peak` `rtol max|a| + atol` (for variables that cross zero,
+/// whose error follows their size over the run, not at the crossing).
+pub fn tolerance_units(
+    a: &SimResult,
+    b: &SimResult,
+    names: &[&str],
+    (rtol, atol): (f64, f64),
+    by_peak: bool,
+) -> f64 {
+    let last_row = |r: &SimResult, t: f64| r.times.iter().rposition(|&x| x == t);
+    let mut worst: f64 = 0.0;
+    let mut compared = 0;
+    for name in names {
+        let (ja, jb) = (
+            a.column(name).expect("recorded"),
+            b.column(name).expect("recorded"),
+        );
+        let peak = a.rows.iter().map(|r| r[ja].abs()).fold(0.0, f64::max);
+        for &t in &a.times {
+            let (Some(ia), Some(ib)) = (last_row(a, t), last_row(b, t)) else {
+                continue;
+            };
+            let (x, y) = (a.rows[ia][ja], b.rows[ib][jb]);
+            let size = if by_peak { peak } else { x.abs() };
+            worst = worst.max((x - y).abs() / (rtol * size + atol));
+            compared += 1;
+        }
+    }
+    assert!(compared > 0, "no common output times");
+    worst
+}
