@@ -25,7 +25,7 @@ const SIZES: [usize; 5] = [2, 4, 8, 16, 32];
 /// 0.15 m down its frame, a full inertia tensor) with a 0.3 m FixedTranslation to the next
 /// joint.
 fn chain_library(n: usize) -> Library {
-    let mut lib = builtins();
+    let mut lib = builtins().clone();
     let mut d =
         ComponentDef::new("Chain", "generated multibody chain").component("world", "World", &[]);
     let mut parent = "world.frame_b".to_string();

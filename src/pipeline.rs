@@ -88,7 +88,10 @@ pub fn reduce_file_with(
         library.connectors.extend(extra.library.connectors);
         library.components.extend(extra.library.components);
     }
-    crate::library::add_builtins(&mut library);
+    let redeclared = opts.redeclare.iter().map(|r| r.type_name.as_str());
+    if !crate::library::is_self_contained(&library, &name, redeclared) {
+        crate::library::add_builtins(&mut library);
+    }
     let flat = flatten_with(&library, &name, &loc, &opts.redeclare)?;
     let reduce_opts = opts.reduce.unwrap_or(ReduceOptions {
         solve_explicit: file.simulation.solve_explicit.unwrap_or(true),
