@@ -25,16 +25,16 @@ use fairway::sim::RestartPolicy;
 /// swing restarting at every switch, for the comparison of docs/performance.md, "Restarts only
 /// at discontinuities").
 const CASES: [(&str, Backend, RestartPolicy); 3] = [
-    ("native", Backend::Native, RestartPolicy::EverySwitch),
+    ("native", Backend::Native, RestartPolicy::AtDiscontinuities),
     (
-        "native_at_discontinuities",
+        "native_every_switch",
         Backend::Native,
-        RestartPolicy::AtDiscontinuities,
+        RestartPolicy::EverySwitch,
     ),
     (
         "interpreter",
         Backend::Interpreter,
-        RestartPolicy::EverySwitch,
+        RestartPolicy::AtDiscontinuities,
     ),
 ];
 
