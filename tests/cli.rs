@@ -274,3 +274,31 @@ fn both_backends_print_the_same_run() {
         "an unknown backend is a usage error"
     );
 }
+
+#[test]
+fn restarts_policy_is_a_global_option_and_the_summary_counts_them() {
+    let model = repo_path("tests/models/soft_ground.toml");
+    let counts = |extra: &[&str]| {
+        let mut args: Vec<&str> = extra.to_vec();
+        args.extend(["simulate", path_str(&model), "--solver", "ida", "--json"]);
+        let json: serde_json::Value =
+            serde_json::from_str(&assert_ok(&fairway(&args))).expect("valid JSON");
+        let stats = &json["stats"];
+        (
+            stats["restarts"].as_u64().expect("restarts"),
+            stats["switches_continued"]
+                .as_u64()
+                .expect("switches_continued"),
+        )
+    };
+    // The soft ground's force grows from zero (tests/switch_restarts.rs): by default some of
+    // its four switches are integrated through; `every-switch` restarts at each.
+    let (restarts, continued) = counts(&[]);
+    assert!(continued >= 1, "{restarts} restarts, {continued} continued");
+    let (every, none) = counts(&["--restarts", "every-switch"]);
+    assert_eq!(none, 0);
+    assert!(every > restarts, "{every} against {restarts}");
+    let bad = fairway(&["--restarts", "sometimes", "simulate", path_str(&model)]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("sometimes"));
+}
