@@ -12,10 +12,9 @@ mod ladder;
 
 use common::{compile, tolerance_units};
 use fairway::format::Loader;
-use fairway::golf::swing::{self, club_algebraic_atol, SwingModel};
 use fairway::pipeline::compile_file;
 use fairway::sim::{
-    simulate, LinearSolverChoice, OutputTimes, SimOptions, SimResult, SolverChoice,
+    simulate, LinearSolverChoice, OutputTimes, RestartPolicy, SimOptions, SimResult, SolverChoice,
 };
 
 const SOLVERS: [LinearSolverChoice; 3] = [
@@ -108,36 +107,15 @@ fn rc_ladder_through_cvode_with_each_linear_solver() {
 
 #[test]
 fn golfer_table1_swing_with_each_linear_solver() {
-    let golfer = SwingModel::builtin().expect("golfer compiles");
-    let model = golfer.compiled();
-    let file = swing::table1().expect("table1 reads");
-    let timings = file.timings(golfer.tau_deact()).expect("timings");
-    let p = golfer
-        .overrides(&timings, &golfer.params())
-        .expect("overrides")
-        .values();
-    // The swing's own settings (golf::swing): rtol 1e-8, atol 1e-10, the club's algebraic
-    // tolerances, no error test on the torn accelerations.
-    let run = |ls: LinearSolverChoice, (rtol, atol): (f64, f64)| {
-        let opts = SimOptions {
-            t_end: 1.1,
-            rtol,
-            atol,
-            atol_of: club_algebraic_atol(model, "club."),
-            output: OutputTimes::Interval(1e-3),
-            algebraic_error_test: false,
-            linear_solver: ls,
-            ..SimOptions::default()
-        };
-        simulate(model, &p, &opts).expect("the swing simulates")
-    };
-    let runs: Vec<SimResult> = SOLVERS.iter().map(|&ls| run(ls, (1e-8, 1e-10))).collect();
-    // A reference a thousand times tighter (rtol 1e-11; IDA's initialisation fails at 1e-12).
-    let reference = run(LinearSolverChoice::Dense, (1e-11, 1e-13));
-    let states: Vec<String> = swing::JOINTS
+    let golfer = common::Table1Golfer::new();
+    let policy = RestartPolicy::AtDiscontinuities;
+    let runs: Vec<SimResult> = SOLVERS
         .iter()
-        .flat_map(|j| [format!("j_{j}.q"), format!("j_{j}.qd")])
+        .map(|&ls| golfer.run((1e-8, 1e-10), ls, policy))
         .collect();
+    // A reference a thousand times tighter (rtol 1e-11; IDA's initialisation fails at 1e-12).
+    let reference = golfer.run((1e-11, 1e-13), LinearSolverChoice::Dense, policy);
+    let states = common::Table1Golfer::joint_states();
     let names: Vec<&str> = states.iter().map(String::as_str).collect();
     // The global error of an rtol 1e-8 swing, in tolerance units of each variable's peak (up to
     // 30 rad/s): measured 126-297 units against the reference, with either restart policy

@@ -16,7 +16,7 @@
 
 mod common;
 
-use fairway::golf::swing::{self, club_algebraic_atol, table1, SwingModel};
+use fairway::golf::swing::{table1, SwingModel};
 use fairway::sim::{
     simulate, LinearSolverChoice, OutputTimes, RestartPolicy, SimOptions, SimResult, SolverChoice,
 };
@@ -157,32 +157,11 @@ fn the_golfer_swings_the_same_with_fewer_jacobians() {
 #[test]
 #[ignore = "a measurement: 13 swings, about 15 s in release"]
 fn accuracy_against_a_tight_reference() {
-    let golfer = SwingModel::builtin().expect("golfer compiles");
-    let model = golfer.compiled();
-    let file = swing::table1().expect("table1 reads");
-    let timings = file.timings(golfer.tau_deact()).expect("timings");
-    let p = golfer
-        .overrides(&timings, &golfer.params())
-        .expect("overrides")
-        .values();
+    let golfer = common::Table1Golfer::new();
     let run = |rtol: f64, atol: f64, pol: RestartPolicy, ls: LinearSolverChoice| {
-        let opts = SimOptions {
-            t_end: 1.1,
-            rtol,
-            atol,
-            atol_of: club_algebraic_atol(model, "club."),
-            output: OutputTimes::Interval(1e-3),
-            algebraic_error_test: false,
-            linear_solver: ls,
-            restarts: pol,
-            ..SimOptions::default()
-        };
-        simulate(model, &p, &opts).expect("the swing simulates")
+        golfer.run((rtol, atol), ls, pol)
     };
-    let states: Vec<String> = swing::JOINTS
-        .iter()
-        .flat_map(|j| [format!("j_{j}.q"), format!("j_{j}.qd")])
-        .collect();
+    let states = common::Table1Golfer::joint_states();
     let names: Vec<&str> = states.iter().map(String::as_str).collect();
     let reference = run(
         1e-11,

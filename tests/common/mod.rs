@@ -11,7 +11,10 @@ use fairway::format::{Loader, ModelFile};
 use fairway::golf::swing::{self, Swing, SwingModel};
 use fairway::golf::swing_calibrate::JOINT_RANGES_DEG;
 use fairway::pipeline::compile_file;
-use fairway::sim::{CompiledModel, OutputTimes, SimOptions, SimResult, SolverChoice};
+use fairway::sim::{
+    CompiledModel, LinearSolverChoice, OutputTimes, RestartPolicy, SimOptions, SimResult,
+    SolverChoice,
+};
 
 /// A path inside the repository (relative to the crate root).
 pub fn repo_path(rel: &str) -> PathBuf {
@@ -161,4 +164,55 @@ pub fn tolerance_units(
     }
     assert!(compared > 0, "no common output times");
     worst
+}
+
+/// The rigid-club golfer with the Table-1 timings, simulated with the swing's own settings
+/// (golf::swing: the club's algebraic tolerances, no error test on the torn accelerations) at
+/// any tolerance, linear solver and restart policy.
+pub struct Table1Golfer {
+    golfer: SwingModel,
+    p: Vec<f64>,
+}
+
+impl Table1Golfer {
+    pub fn new() -> Self {
+        let golfer = SwingModel::builtin().expect("golfer compiles");
+        let file = swing::table1().expect("table1 reads");
+        let timings = file.timings(golfer.tau_deact()).expect("timings");
+        let p = golfer
+            .overrides(&timings, &golfer.params())
+            .expect("overrides")
+            .values();
+        Self { golfer, p }
+    }
+
+    /// The swing to 1.1 s recorded every 1 ms.
+    pub fn run(
+        &self,
+        (rtol, atol): (f64, f64),
+        linear_solver: LinearSolverChoice,
+        restarts: RestartPolicy,
+    ) -> SimResult {
+        let model = self.golfer.compiled();
+        let opts = SimOptions {
+            t_end: 1.1,
+            rtol,
+            atol,
+            atol_of: swing::club_algebraic_atol(model, "club."),
+            output: OutputTimes::Interval(1e-3),
+            algebraic_error_test: false,
+            linear_solver,
+            restarts,
+            ..SimOptions::default()
+        };
+        fairway::sim::simulate(model, &self.p, &opts).expect("the swing simulates")
+    }
+
+    /// The joints' angles and rates, `j_<joint>.q` and `j_<joint>.qd`.
+    pub fn joint_states() -> Vec<String> {
+        swing::JOINTS
+            .iter()
+            .flat_map(|j| [format!("j_{j}.q"), format!("j_{j}.qd")])
+            .collect()
+    }
 }
