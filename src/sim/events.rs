@@ -365,7 +365,7 @@ impl<'m> EventHandler<'m> {
         let jumps = !restarted
             && !on_zero
             && switched
-            && (!self.continuous(integ, t, &held, &now)? || self.on_new_switch(integ, crossed));
+            && (self.on_new_switch(integ, crossed) || !self.continuous(integ, t, &held, &now)?);
         if !restarted && (jumps || on_zero) {
             self.restart(integ, t, t_next)?;
             restarted = true;
