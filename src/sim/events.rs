@@ -199,7 +199,7 @@ impl<'m> EventHandler<'m> {
             check: SwitchCheck::new(
                 model.slots().len(),
                 model.n_states(),
-                opts.algebraic_error_test || model.n_states() == model.slots().len(),
+                super::run::error_test_counts_algebraic(model, opts),
             ),
             counts: RestartCounts::default(),
             yp: vec![0.0; model.slots().len()],

@@ -185,6 +185,13 @@ fn integrator_options<K>(
     }
 }
 
+/// Whether the integrator's local error test counts the algebraic unknowns: unless the run
+/// leaves them out (`algebraic_error_test = false`) and the model has any (IDASetSuppressAlg);
+/// the switch measure of `continuity` counts the same unknowns.
+pub(super) fn error_test_counts_algebraic(model: &CompiledModel, opts: &SimOptions) -> bool {
+    opts.algebraic_error_test || model.n_states() == model.slots().len()
+}
+
 /// Marks states and algebraic unknowns, and makes the start consistent (`IDACalcIC`).
 fn initialise_ida(
     model: &CompiledModel,
@@ -196,7 +203,7 @@ fn initialise_ida(
     let diff: Vec<bool> = (0..n_y).map(|i| i < model.n_states()).collect();
     ida.set_differential(&diff)?;
     // Set either way: an integrator reused from an earlier run keeps the earlier setting.
-    ida.set_suppress_alg(!opts.algebraic_error_test && model.n_states() < n_y)?;
+    ida.set_suppress_alg(!error_test_counts_algebraic(model, opts))?;
     traced_calc_ic(ida, first_out)
 }
 
